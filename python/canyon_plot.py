@@ -1,10 +1,11 @@
 #!/usr/bin/python3
 """Plots a Canyon run: PNG files next to its logs.
 
-Usage: canyon_plot.py OUT_DIR
+Usage: canyon_plot.py OUT_DIR [--vehicle NAME ...]
 
-Reads every *.csv log in OUT_DIR (columns are registry variable paths, `time` first) and
-writes, per vehicle found in the columns (a `<name>.truth.position_enu_m.x` column):
+Single-vehicle layout (logs directly in OUT_DIR). Reads every *.csv log in OUT_DIR (columns
+are registry variable paths, `time` first) and writes, per vehicle found in the columns (a
+`<name>.truth.position_enu_m.x` column, any name):
   <log>_<vehicle>_track.png     plan view (east/north) and altitude versus time
   <log>_<vehicle>_attitude.png  roll, pitch, yaw and body rates
   <log>_<vehicle>_rotors.png    rotor speeds, motor currents, motor commands
@@ -14,10 +15,29 @@ and, for every flight control system in a log (`<fcs>.status.*` columns):
   <log>_<fcs>_modes.png         mode timeline of the four channels (and FMS state)
 and, for every state estimator (`<nav>.error.*` columns):
   <log>_<nav>_errors.png        position, velocity, attitude error with +-3 sigma bounds
-Each vehicle is plotted once, from the log with most of its columns. Uses Debian's
-python3-matplotlib (no PyPI).
+Each vehicle is plotted once, from the log with most of its columns. `--vehicle NAME` plots
+only the named vehicles.
+
+Fleet layout (OUT_DIR/fleet_tracks.csv present: `time_s,vehicle,x_m,y_m,z_m,speed_mps`, one
+row per vehicle per sample; per-vehicle logs in OUT_DIR/<vehicle>/*.csv):
+  fleet_tracks.png              plan view of every track over the city's buildings, with the
+                                separation events of summary.json marked
+  fleet_altitude.png            altitude of every vehicle versus time
+and, only for the vehicles named with `--vehicle NAME` (repeatable), the single-vehicle
+plots above from OUT_DIR/NAME/*.csv, written into OUT_DIR/NAME/.
+
+Separation events are read from summary.json `fleet.separation_events` (or
+`fleet.events`): a list of {"kind": "lowc"|"nmac", "vehicles": [a, b] (names, or
+"vehicle_a"/"vehicle_b"), "start_s": t, "position_enu_m": [x, y, z] (optional: else the
+midpoint of the two tracks at start_s)}. Entries that cannot be placed are skipped.
+
+Exit status: 0 plots written, 2 bad input (missing directory or file, malformed log,
+unknown vehicle). Uses Debian's python3-matplotlib and python3-numpy (no PyPI).
 """
+import argparse
+import bisect
 import csv
+import json
 import math
 import os
 import re
@@ -27,16 +47,26 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+
+
+class PlotInputError(Exception):
+    """Bad input (missing or malformed file, unknown vehicle): exit status 2."""
 
 
 def read_csv(path):
     with open(path, newline="") as f:
         reader = csv.reader(f)
-        header = next(reader)
+        header = next(reader, None)
+        if not header:
+            raise PlotInputError(f"{path}: empty log (no header)")
         cols = {h: [] for h in header}
-        for row in reader:
-            for h, v in zip(header, row):
-                cols[h].append(float(v))
+        for line, row in enumerate(reader, start=2):
+            try:
+                for h, v in zip(header, row):
+                    cols[h].append(float(v))
+            except ValueError as e:
+                raise PlotInputError(f"{path}:{line}: {e}") from None
     return header, cols
 
 
@@ -67,8 +97,6 @@ def read_footprints(out_dir):
     path = os.path.join(out_dir, "world_footprints.json")
     if not os.path.exists(path):
         return []
-    import json
-
     with open(path) as f:
         return json.load(f).get("buildings", [])
 
@@ -90,12 +118,14 @@ def draw_footprints(ax, footprints, xs, ys, margin_m=60.0):
     ax.set_ylim(y0, y1)
 
 
-def plot_vehicle(out_dir, log, header, c, v):
+def plot_vehicle(out_dir, log, header, c, v, footprints=None):
     t = c["time"]
     base = os.path.join(out_dir, f"{log}_{v}")
     p = f"{v}.truth.position_enu_m."
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
-    draw_footprints(ax[0], read_footprints(out_dir), c[p + "x"], c[p + "y"])
+    if footprints is None:
+        footprints = read_footprints(out_dir)
+    draw_footprints(ax[0], footprints, c[p + "x"], c[p + "y"])
     ax[0].plot(c[p + "x"], c[p + "y"])
     ax[0].plot(c[p + "x"][0], c[p + "y"][0], "go", label="start")
     ax[0].plot(c[p + "x"][-1], c[p + "y"][-1], "rs", label="end")
@@ -268,26 +298,33 @@ def plot_estimator(out_dir, log, header, c, n):
     save(fig, base + "_errors.png")
 
 
-def main():
-    if len(sys.argv) != 2:
-        print(__doc__, file=sys.stderr)
-        return 2
-    out_dir = sys.argv[1]
-    logs = sorted(f for f in os.listdir(out_dir) if f.endswith(".csv"))
+def plot_run_dir(out_dir, only=None, footprints=None, skip=()):
+    """The single-vehicle plots of every *.csv log in out_dir (except `skip`); `only`
+    restricts the vehicles to those names. Returns the number of plot sets written."""
+    logs = sorted(f for f in os.listdir(out_dir) if f.endswith(".csv") and f not in skip)
     if not logs:
-        print(f"canyon_plot: no completed *.csv logs in {out_dir}", file=sys.stderr)
-        return 2
+        return 0
     made = 0
     data = {log: read_csv(os.path.join(out_dir, log)) for log in logs}
     best = {}  # vehicle -> log with the most of its columns
     for log, (header, c) in data.items():
+        if "time" not in c:
+            raise PlotInputError(f"{os.path.join(out_dir, log)}: no 'time' column")
         for v in vehicles(header):
+            if only is not None and v not in only:
+                continue
             n = sum(1 for h in header if h.startswith(v + "."))
             if v not in best or n > best[v][1]:
                 best[v] = (log, n)
+    if only is not None:
+        missing = sorted(set(only) - set(best))
+        if missing:
+            found = sorted({v for header, _ in data.values() for v in vehicles(header)})
+            raise PlotInputError(f"{out_dir}: no columns for vehicle(s) {', '.join(missing)} "
+                                 f"(vehicles in the logs: {', '.join(found) or 'none'})")
     for v, (log, _) in best.items():
         header, c = data[log]
-        plot_vehicle(out_dir, os.path.splitext(log)[0], header, c, v)
+        plot_vehicle(out_dir, os.path.splitext(log)[0], header, c, v, footprints)
         made += 1
     for log, (header, c) in data.items():
         for f in fcs_names(header):
@@ -296,9 +333,183 @@ def main():
         for n in estimator_names(header):
             plot_estimator(out_dir, os.path.splitext(log)[0], header, c, n)
             made += 1
-    if made == 0:
-        print(f"canyon_plot: no vehicle columns (<name>.truth.position_enu_m.x) in {logs}",
-              file=sys.stderr)
+    return made
+
+
+FLEET_TRACKS = "fleet_tracks.csv"
+FLEET_COLUMNS = ["time_s", "vehicle", "x_m", "y_m", "z_m", "speed_mps"]
+
+
+def read_fleet_tracks(path):
+    """{vehicle: {"t": [...], "x": [...], "y": [...], "z": [...]}} from the long-format
+    fleet_tracks.csv, vehicles in order of first appearance, samples sorted by time."""
+    tracks = {}
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader, None)
+        if header is None or [h.strip() for h in header[:len(FLEET_COLUMNS)]] != FLEET_COLUMNS:
+            raise PlotInputError(f"{path}: expected header {','.join(FLEET_COLUMNS)}, got "
+                                 f"{','.join(header) if header else 'an empty file'}")
+        for line, row in enumerate(reader, start=2):
+            if not row:
+                continue
+            try:
+                t, v, x, y, z = float(row[0]), row[1], float(row[2]), float(row[3]), float(row[4])
+            except (ValueError, IndexError):
+                raise PlotInputError(f"{path}:{line}: malformed row {row}") from None
+            tr = tracks.get(v)
+            if tr is None:
+                tr = tracks[v] = {"t": [], "x": [], "y": [], "z": []}
+            tr["t"].append(t)
+            tr["x"].append(x)
+            tr["y"].append(y)
+            tr["z"].append(z)
+    for tr in tracks.values():
+        if any(b < a for a, b in zip(tr["t"], tr["t"][1:])):
+            order = sorted(range(len(tr["t"])), key=tr["t"].__getitem__)
+            for k in ("t", "x", "y", "z"):
+                tr[k] = [tr[k][i] for i in order]
+    return tracks
+
+
+def position_at(track, t):
+    """Track position (x, y) at time t, linear between samples, clamped at the ends."""
+    ts = track["t"]
+    k = bisect.bisect_left(ts, t)
+    if k <= 0:
+        return track["x"][0], track["y"][0]
+    if k >= len(ts):
+        return track["x"][-1], track["y"][-1]
+    a = (t - ts[k - 1]) / (ts[k] - ts[k - 1]) if ts[k] > ts[k - 1] else 0.0
+    return (track["x"][k - 1] + a * (track["x"][k] - track["x"][k - 1]),
+            track["y"][k - 1] + a * (track["y"][k] - track["y"][k - 1]))
+
+
+def separation_events(out_dir, tracks):
+    """[(kind, x, y)] of the separation events listed in summary.json, where placeable."""
+    path = os.path.join(out_dir, "summary.json")
+    if not os.path.exists(path):
+        return []
+    try:
+        with open(path) as f:
+            summary = json.load(f)
+    except json.JSONDecodeError as e:
+        print(f"canyon_plot: warning: {path}: {e}; events not drawn", file=sys.stderr)
+        return []
+    fleet = summary.get("fleet") if isinstance(summary, dict) else None
+    if not isinstance(fleet, dict):
+        return []
+    events = fleet.get("separation_events", fleet.get("events", []))
+    out = []
+    for e in events if isinstance(events, list) else []:
+        if not isinstance(e, dict):
+            continue
+        kind = str(e.get("kind", "lowc")).lower()
+        pos = e.get("position_enu_m")
+        if isinstance(pos, (list, tuple)) and len(pos) >= 2:
+            out.append((kind, float(pos[0]), float(pos[1])))
+            continue
+        names = e.get("vehicles") or [e.get("vehicle_a"), e.get("vehicle_b")]
+        t = e.get("start_s")
+        placed = [position_at(tracks[n], float(t)) for n in names if n in tracks] if t is not None else []
+        if placed:
+            out.append((kind, sum(p[0] for p in placed) / len(placed), sum(p[1] for p in placed) / len(placed)))
+    return out
+
+
+def plot_fleet(out_dir, tracks, footprints):
+    """fleet_tracks.png (plan view) and fleet_altitude.png; returns the number written."""
+    names = list(tracks)
+    many = len(names) > 20
+    colours = [("C0" if many else f"C{k % 10}") for k in range(len(names))]
+    width = 0.3 if len(names) > 200 else (0.6 if many else 1.2)
+    alpha = 0.35 if many else 0.9
+    xs = [x for tr in tracks.values() for x in tr["x"]]
+    ys = [y for tr in tracks.values() for y in tr["y"]]
+
+    fig, ax = plt.subplots(figsize=(10, 10))
+    draw_footprints(ax, footprints, xs, ys)
+    plan = [list(zip(tr["x"], tr["y"])) for tr in tracks.values()]
+    ax.add_collection(LineCollection(plan, colors=colours, linewidths=width, alpha=alpha, zorder=2))
+    ax.scatter([tr["x"][0] for tr in tracks.values()], [tr["y"][0] for tr in tracks.values()], s=4,
+               c="green", zorder=3, label="start")
+    events = separation_events(out_dir, tracks)
+    for kind, marker, colour, label in (("lowc", "o", "orange", "loss of well clear"),
+                                        ("nmac", "x", "red", "NMAC")):
+        pts = [(x, y) for k, x, y in events if k == kind]
+        if pts:
+            ax.scatter([p[0] for p in pts], [p[1] for p in pts], marker=marker, s=30, c=colour, zorder=4,
+                       label=f"{label} ({len(pts)})")
+    if not footprints:
+        ax.autoscale_view()
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("east [m]")
+    ax.set_ylabel("north [m]")
+    ax.set_title(f"fleet: {len(names)} vehicles, plan view")
+    ax.grid(True, linewidth=0.3)
+    if not many:
+        for name, tr, colour in zip(names, tracks.values(), colours):
+            ax.annotate(name, (tr["x"][-1], tr["y"][-1]), fontsize=7, color=colour)
+    ax.legend(fontsize=8, loc="upper right")
+    save(fig, os.path.join(out_dir, "fleet_tracks.png"))
+
+    fig, ax = plt.subplots(figsize=(11, 4.5))
+    ax.add_collection(LineCollection([list(zip(tr["t"], tr["z"])) for tr in tracks.values()], colors=colours,
+                                     linewidths=width, alpha=alpha))
+    ax.autoscale_view()
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("up [m]")
+    ax.set_title(f"fleet: altitude above origin, {len(names)} vehicles")
+    ax.grid(True)
+    save(fig, os.path.join(out_dir, "fleet_altitude.png"))
+    return 2
+
+
+def vehicle_dirs(out_dir):
+    return sorted(d for d in os.listdir(out_dir)
+                  if os.path.isdir(os.path.join(out_dir, d))
+                  and any(f.endswith(".csv") for f in os.listdir(os.path.join(out_dir, d))))
+
+
+def run(out_dir, selected):
+    if not os.path.isdir(out_dir):
+        raise PlotInputError(f"{out_dir}: not a run output directory")
+    fleet_path = os.path.join(out_dir, FLEET_TRACKS)
+    if not os.path.exists(fleet_path):
+        # Single-vehicle layout: logs directly in out_dir.
+        if not any(f.endswith(".csv") for f in os.listdir(out_dir)):
+            raise PlotInputError(f"no completed *.csv logs in {out_dir}")
+        if plot_run_dir(out_dir, only=set(selected) if selected else None) == 0:
+            raise PlotInputError(f"no vehicle columns (<name>.truth.position_enu_m.x) in the logs of {out_dir}")
+        return
+    tracks = read_fleet_tracks(fleet_path)
+    if not tracks:
+        raise PlotInputError(f"{fleet_path}: no samples")
+    footprints = read_footprints(out_dir)
+    plot_fleet(out_dir, tracks, footprints)
+    # Logs other than the tracks directly in out_dir (fleet-level logs) keep their plots.
+    plot_run_dir(out_dir, footprints=footprints, skip=(FLEET_TRACKS,))
+    for name in selected:
+        vdir = os.path.join(out_dir, name)
+        if not os.path.isdir(vdir):
+            logged = vehicle_dirs(out_dir)
+            raise PlotInputError(f"{vdir}: no logs for vehicle '{name}' (vehicles with logs: "
+                                 f"{', '.join(logged) or 'none'}; in the tracks: {len(tracks)} vehicles)")
+        if plot_run_dir(vdir, footprints=footprints) == 0:
+            raise PlotInputError(f"{vdir}: no vehicle columns (<name>.truth.position_enu_m.x) in its logs")
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="canyon_plot.py", description=__doc__.split("\n")[1],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("out_dir", help="output directory of a run")
+    parser.add_argument("--vehicle", action="append", default=[], metavar="NAME",
+                        help="plot this vehicle's logs (fleet: OUT_DIR/NAME/*.csv); repeatable")
+    args = parser.parse_args(argv)
+    try:
+        run(args.out_dir, args.vehicle)
+    except PlotInputError as e:
+        print(f"canyon_plot: error: {e}", file=sys.stderr)
         return 2
     return 0
 

@@ -12,43 +12,35 @@ scenario:
   name: default
   duration_s: 170.0
   description: S1000 city-block loop through the default procedural city (FMS + FCS, calm air)
-modules:
-  uav1:
-    params:
-      initial: {position_enu_m: [-55.0, -165.0, 0.5]}
-  nav:   # the EKF (fragments/s1000_navigation.yaml) starts at the take-off point
-    params:
-      initialization: {position_enu_m: [-55.0, -165.0, 0.5]}
-  gps:
-    params:
-      # A current GPS/Galileo signal-in-space error (the receiver's default budget is the
-      # 1990s L1 C/A one, ~5 m UERE): docs/models/gnss.md, "Error budget".
-      errors: {ephemeris_clock_sigma_m: 0.6, ionosphere_zenith_sigma_m: 0.1}
-  fms:
-    params:
-      mission_file: missions/city_block_loop.yaml
-  # How close the flight comes to buildings and obstacles (truth; summary metric).
-  clearance:
-    type: clearance_monitor
-    rate_group: flight
-  # A Velodyne VLP-16 on top of the airframe scanning the city (cars and pedestrians
-  # included); every 100th scan (every 10 s) is written to out/default/lidar/*.pcd.
-  lidar:
-    type: lidar
-    rate_group: flight
-    params:
-      preset: data/sensors/lidar/velodyne_vlp16.yaml
-      mount_position_m: [0.0, 0.0, 0.15]
-      write_every_n_scans: 100
-  # A forward camera pitched 20 deg down, 1 frame per second, every 10th frame written
-  # to out/default/camera/ as rgb_*.png and depth_*.png (16-bit, mm).
-  camera:
-    type: camera
-    rate_group: camera
-    params: {width: 320, height: 240, hfov_deg: 90, mount_rpy_deg: [0.0, 20.0, 0.0], write_every_n_frames: 10}
+templates:
+  s1000:
+    modules:
+      # How close the flight comes to buildings and obstacles (truth; summary metric).
+      clearance:
+        type: clearance_monitor
+        rate_group: flight
+      # A Velodyne VLP-16 on top of the airframe scanning the city (cars and pedestrians
+      # included); every 100th scan (every 10 s) is written to out/default/uav1/lidar/*.pcd.
+      lidar:
+        type: lidar
+        rate_group: flight
+        params:
+          preset: data/sensors/lidar/velodyne_vlp16.yaml
+          mount_position_m: [0.0, 0.0, 0.15]
+          write_every_n_scans: 100
+      # A forward camera pitched 20 deg down, 1 frame per second, every 10th frame written
+      # to out/default/uav1/camera/ as rgb_*.png and depth_*.png (16-bit, mm).
+      camera:
+        type: camera
+        rate_group: camera
+        params: {width: 320, height: 240, hfov_deg: 90, mount_rpy_deg: [0.0, 20.0, 0.0], write_every_n_frames: 10}
+    connections:
+      clearance.truth: self.truth
+      lidar.truth: self.truth
+      camera.truth: self.truth
 rate_groups:
   camera: {rate_hz: 1}
-connections:
-  clearance.truth: uav1.truth
-  lidar.truth: uav1.truth
-  camera.truth: uav1.truth
+vehicles:
+  uav1:
+    position_enu_m: [-55.0, -165.0, 0.5]   # in the park south of the block
+    mission: missions/city_block_loop.yaml

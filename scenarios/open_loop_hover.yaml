@@ -10,12 +10,16 @@ scenario:
   name: s1000_open_loop_hover
   description: S1000 open-loop hover, climb pulse and battery sag
   duration_s: 30.0
-modules:
-  commands:
-    type: motor_command_profile
-    rate_group: flight
-    params:
-      motors: 8
-      profile: [[0.0, 0.468], [10.0, 0.468], [10.2, 0.55], [12.0, 0.55], [12.2, 0.468], [30.0, 0.468]]
-connections:   # input: output
-  uav1.actuators: commands.commands
+templates:
+  s1000:
+    modules:
+      commands:
+        type: motor_command_profile
+        rate_group: flight
+        params:
+          motors: 8
+          profile: [[0.0, 0.468], [10.0, 0.468], [10.2, 0.55], [12.0, 0.55], [12.2, 0.468], [30.0, 0.468]]
+    connections:   # input: output
+      self.actuators: commands.commands
+vehicles:
+  uav1: {template: s1000, position_enu_m: [0.0, 0.0, 10.0]}

@@ -11,34 +11,30 @@ include:
 scenario:
   name: s1000_wall_follow
   duration_s: 150.0
-modules:
-  nav:   # the EKF starts at the take-off point (= uav1 initial)
-    params:
-      initialization: {position_enu_m: [0.0, 0.0, 0.5]}
+templates:
+  s1000:
+    modules:
+      wall:
+        type: ideal_range_sensor
+        rate_group: flight
+        params:
+          direction: right
+          max_range_m: 20.0
+          buildings:
+            - {min_enu_m: [10.0, 20.0], max_enu_m: [60.0, 100.0], height_m: 40.0}
+            - {min_enu_m: [10.0, 120.0], max_enu_m: [60.0, 200.0], height_m: 25.0}
+            - {min_enu_m: [10.0, 220.0], max_enu_m: [60.0, 300.0], height_m: 60.0}
+            - {min_enu_m: [10.0, 320.0], max_enu_m: [60.0, 400.0], height_m: 30.0}
+    connections:
+      fms.sensors: nav.sensors   # the FMS flies on the estimate too
+      wall.truth: self.truth
+    logs:
+      fcs:
+        file: fcs.csv
+        rate_hz: 20
+        variables: ["fcs.status.*", "fms.status.*", "wall.measurement.*", "self.truth.heading_rad", "self.truth.roll_rad", "self.truth.pitch_rad", "self.truth.position_enu_m.*"]
+vehicles:
   uav1:
-    params:
-      initial: {position_enu_m: [0.0, 0.0, 0.5]}
-  sensors1:
-    params: {ground_altitude_msl_m: 20.0}
-  wall:
-    type: ideal_range_sensor
-    rate_group: flight
-    params:
-      direction: right
-      max_range_m: 20.0
-      buildings:
-        - {min_enu_m: [10.0, 20.0], max_enu_m: [60.0, 100.0], height_m: 40.0}
-        - {min_enu_m: [10.0, 120.0], max_enu_m: [60.0, 200.0], height_m: 25.0}
-        - {min_enu_m: [10.0, 220.0], max_enu_m: [60.0, 300.0], height_m: 60.0}
-        - {min_enu_m: [10.0, 320.0], max_enu_m: [60.0, 400.0], height_m: 30.0}
-  fms:
-    params:
-      mission_file: missions/wall_follow.yaml
-connections:
-  fms.sensors: nav.sensors   # the FMS flies on the estimate too
-  wall.truth: uav1.truth
-logs:
-  fcs:
-    file: fcs.csv
-    rate_hz: 20
-    variables: ["fcs.status.*", "fms.status.*", "wall.measurement.*", "uav1.truth.heading_rad", "uav1.truth.roll_rad", "uav1.truth.pitch_rad", "uav1.truth.position_enu_m.*"]
+    template: s1000
+    position_enu_m: [0.0, 0.0, 0.5]
+    mission: missions/wall_follow.yaml

@@ -4,9 +4,11 @@ include:
 scenario:
   name: s1000_wall_follow_wind
 modules:
-  wind:
+  wind:   # one uniform wind for the whole scenario
     type: uniform_wind
     rate_group: flight
     params: {speed_mps: 5.0, from_deg: 270.0}
-connections:
-  uav1.wind_enu_mps: wind.wind_enu_mps
+templates:
+  s1000:
+    connections:
+      self.wind_enu_mps: /wind.wind_enu_mps

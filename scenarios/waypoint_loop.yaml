@@ -10,22 +10,17 @@ include:
 scenario:
   name: s1000_waypoint_loop
   duration_s: 150.0
-modules:
+templates:
+  s1000:
+    connections:
+      fms.sensors: nav.sensors   # the FMS flies on the estimate too
+    logs:
+      fcs:
+        file: fcs.csv
+        rate_hz: 20
+        variables: ["fcs.status.*", "fms.status.*", "self.truth.heading_rad", "self.truth.roll_rad", "self.truth.pitch_rad", "self.truth.position_enu_m.*"]
+vehicles:
   uav1:
-    params:
-      initial: {position_enu_m: [0.0, 0.0, 0.5]}
-  sensors1:
-    params: {ground_altitude_msl_m: 20.0}
-  nav:   # the EKF starts at the take-off point (= uav1 initial)
-    params:
-      initialization: {position_enu_m: [0.0, 0.0, 0.5]}
-  fms:
-    params:
-      mission_file: missions/block_loop.yaml
-connections:
-  fms.sensors: nav.sensors   # the FMS flies on the estimate too
-logs:
-  fcs:
-    file: fcs.csv
-    rate_hz: 20
-    variables: ["fcs.status.*", "fms.status.*", "uav1.truth.heading_rad", "uav1.truth.roll_rad", "uav1.truth.pitch_rad", "uav1.truth.position_enu_m.*"]
+    template: s1000
+    position_enu_m: [0.0, 0.0, 0.5]
+    mission: missions/block_loop.yaml

@@ -7,13 +7,11 @@ include:
 scenario:
   name: s1000_waypoint_loop_wind
 modules:
-  nav:   # the EKF starts at the take-off point (= uav1 initial)
-    params:
-      initialization: {position_enu_m: [0.0, 0.0, 0.5]}
-  wind:
+  wind:   # one uniform wind for the whole scenario
     type: uniform_wind
     rate_group: flight
     params: {speed_mps: 5.0, from_deg: 225.0}
-connections:
-  uav1.wind_enu_mps: wind.wind_enu_mps
-  fms.sensors: nav.sensors   # the FMS flies on the estimate too
+templates:
+  s1000:
+    connections:
+      self.wind_enu_mps: /wind.wind_enu_mps

@@ -20,3 +20,18 @@ foreach(folder core config runtime models gnc sim apps validation)
     add_subdirectory(${folder})
   endif()
 endforeach()
+
+# The plotting script (python/canyon_plot.py): pytest on synthetic run directories, with
+# Debian's python3-pytest and python3-matplotlib; skipped (not failed) when either is missing.
+if(EXISTS /usr/bin/python3)
+  execute_process(COMMAND /usr/bin/python3 -c "import pytest, matplotlib"
+                  RESULT_VARIABLE CANYON_PYTEST_MISSING OUTPUT_QUIET ERROR_QUIET)
+  if(CANYON_PYTEST_MISSING EQUAL 0)
+    add_test(NAME python.canyon_plot
+             COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(python.canyon_plot PROPERTIES TIMEOUT 300)
+  else()
+    message(STATUS "python3-pytest or python3-matplotlib missing: python.canyon_plot test not registered")
+  endif()
+endif()

@@ -8,27 +8,23 @@ include:
 scenario:
   name: s1000_altitude_step
   duration_s: 25.0
-modules:
-  nav:   # the EKF starts at the take-off point (= uav1 initial)
-    params:
-      initialization: {position_enu_m: [0.0, 0.0, 30.0]}
-  uav1:
-    params:
-      initial: {position_enu_m: [0.0, 0.0, 30.0]}
-  sensors1:
-    params: {ground_altitude_msl_m: 20.0}
-  panel:
-    type: autopilot_panel
-    rate_group: flight
-    params:
-      modes: {lat: LATMODE_GNDSPDHOLD, lon: LONMODE_GNDSPDHOLD, hdg: HDGMODE_HDG_CMD, thr: THRMODE_ALT_AGL_HOLD}
-      targets: {heading_deg: 0.0, altitude_m: 30.0, forward_speed_mps: 0.0, lateral_speed_mps: 0.0}
-      schedule:
-        - {time_s: 5.0, targets: {altitude_m: 40.0}}
-connections:
-  fcs.autopilot: panel.autopilot
-logs:
-  fcs:
-    file: fcs.csv
-    rate_hz: 50
-    variables: ["fcs.status.*", "uav1.truth.*"]
+templates:
+  s1000:
+    modules:
+      panel:
+        type: autopilot_panel
+        rate_group: flight
+        params:
+          modes: {lat: LATMODE_GNDSPDHOLD, lon: LONMODE_GNDSPDHOLD, hdg: HDGMODE_HDG_CMD, thr: THRMODE_ALT_AGL_HOLD}
+          targets: {heading_deg: 0.0, altitude_m: 30.0, forward_speed_mps: 0.0, lateral_speed_mps: 0.0}
+          schedule:
+            - {time_s: 5.0, targets: {altitude_m: 40.0}}
+    connections:
+      fcs.autopilot: panel.autopilot
+    logs:
+      fcs:
+        file: fcs.csv
+        rate_hz: 50
+        variables: ["fcs.status.*", "self.truth.*"]
+vehicles:
+  uav1: {template: s1000, position_enu_m: [0.0, 0.0, 30.0]}

@@ -1,9 +1,8 @@
 # The embedded default world: a procedural city (8 x 8 blocks of 90 m, 20 m streets, heights
 # lognormal around 15 m rising to ~37 m in the centre; models/world/procedural_city.hpp)
-# placed at the S1000 fragment's origin in central Helsinki. Streets are centred on
+# placed at the scenario origin in central Helsinki (desktop_sim.yaml). Streets are centred on
 # x, y = 0, +-110, +-220, ... m, so the origin is a street crossing. No download needed.
 world:
-  origin: {latitude_deg: 60.1699, longitude_deg: 24.9384, altitude_m: 20.0}  # = uav1 world.origin
   city:
     source: procedural
     procedural: {seed: 1, blocks_east: 8, blocks_north: 8, block_size_m: 90.0, street_width_m: 20.0}

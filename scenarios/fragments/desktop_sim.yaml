@@ -13,3 +13,9 @@ rate_groups:
   # u(t), the plant integrates to t + 0.01 s. Modules in other groups exchange values
   # through double buffers (one base tick of latency, deterministic).
   flight: {rate_hz: 100}
+# Where the scenario is: its one geodetic origin, which the plants, the estimators, GNSS
+# and geodetic positions (vehicles, sites, waypoints) all read (central Helsinki, ground
+# at 20 m). No city unless a scenario adds one (fragments/default_city.yaml or a file).
+world:
+  origin: {latitude_deg: 60.1699, longitude_deg: 24.9384, altitude_m: 20.0}
+  city: {source: none}

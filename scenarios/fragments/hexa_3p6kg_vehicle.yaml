@@ -1,22 +1,19 @@
-# Add the hexa_3p6kg vehicle simulation: plant, sensor
-# facade, and their wiring. Commands arrive at uav1.actuators from whatever drives it.
-modules:
-  uav1:
-    type: multicopter_plant
-    rate_group: flight
-    params:
-      vehicle_file: data/vehicles/hexa_3p6kg.yaml
-      world:
-        earth: flat
-        origin: {latitude_deg: 60.1699, longitude_deg: 24.9384, altitude_m: 20.0}  # central Helsinki
-        gravity: wgs84
-        atmosphere: standard
-      initial:
-        position_enu_m: [0.0, 0.0, 10.0]
-        euler_deg: [0.0, 0.0, 0.0]
-        rotor_speed: hover
-  sensors1:
-    type: truth_sensor_facade
-    rate_group: flight
-connections:   # input: output
-  sensors1.truth: uav1.truth
+# The hexa_3p6kg vehicle template: plant and truth sensor facade, written once without
+# instance names (see s1000_vehicle.yaml; docs/scenarios.md "Vehicles and fleets").
+# Commands arrive at self.actuators from whatever drives it (the FCS fragment wires it).
+templates:
+  hexa_3p6kg:
+    description: hexa_3p6kg multicopter, plant and truth facade
+    modules:
+      self:
+        type: multicopter_plant
+        rate_group: flight
+        params:
+          vehicle_file: data/vehicles/hexa_3p6kg.yaml
+          world: {earth: flat, gravity: wgs84, atmosphere: standard}
+          initial: {rotor_speed: hover}
+      sensors:
+        type: truth_sensor_facade
+        rate_group: flight
+    connections:   # input: output
+      sensors.truth: self.truth

@@ -1,22 +1,24 @@
-# Add the S1000 vehicle simulation (the seed's sim/_addoctocopter.rff): plant, sensor
-# facade, and their wiring. Commands arrive at uav1.actuators from whatever drives it.
-modules:
-  uav1:
-    type: multicopter_plant
-    rate_group: flight
-    params:
-      vehicle_file: data/vehicles/dji_s1000.yaml
-      world:
-        earth: flat
-        origin: {latitude_deg: 60.1699, longitude_deg: 24.9384, altitude_m: 20.0}  # central Helsinki
-        gravity: wgs84
-        atmosphere: standard
-      initial:
-        position_enu_m: [0.0, 0.0, 10.0]
-        euler_deg: [0.0, 0.0, 0.0]
-        rotor_speed: hover
-  sensors1:
-    type: truth_sensor_facade
-    rate_group: flight
-connections:   # input: output
-  sensors1.truth: uav1.truth
+# The S1000 vehicle template (the seed's sim/_addoctocopter.rff): plant and truth sensor
+# facade, written once without instance names. A scenario instantiates it under
+# `vehicles:` or `fleets:` (docs/scenarios.md, "Vehicles and fleets"); the plant is the
+# vehicle itself (`self`, registered as e.g. `uav1`), every other module is `uav1.<name>`.
+# Commands arrive at self.actuators from whatever drives it (the FCS fragment wires it).
+# Where the vehicle starts, its mission, and the origin are not here: they are the
+# vehicle entry's and the scenario's (world: origin:).
+templates:
+  s1000:
+    description: DJI S1000 octocopter, plant and truth facade
+    start_height_m: 0.5   # CG above the ground standing on the skids (placement at sites and grids)
+    modules:
+      self:
+        type: multicopter_plant
+        rate_group: flight
+        params:
+          vehicle_file: data/vehicles/dji_s1000.yaml
+          world: {earth: flat, gravity: wgs84, atmosphere: standard}
+          initial: {rotor_speed: hover}
+      sensors:
+        type: truth_sensor_facade
+        rate_group: flight
+    connections:   # input: output
+      sensors.truth: self.truth

@@ -10,20 +10,25 @@ include:
 scenario:
   name: nesc_case_01
   description: NESC check case 1, dropped sphere without drag, rotating WGS-84 Earth
-modules:
+vehicles:
   body:
-    params:
-      vehicle_file: data/vehicles/nesc_sphere.yaml
-      vehicle:
-        aero:
-          high:
-            cd0: 0.0  # check case 1 has no drag (TM; reference aero_bodyForce = 0)
-      initial:
-        position_enu_m: [0.0, 0.0, 9144.0]  # 30,000 ft above the ellipsoid at lat = lon = 0
-        velocity_enu_mps: [0.0, 0.0, 0.0]  # at rest relative to the Earth
-        euler_deg: [0.0, 0.0, 0.0]  # body x north, z down
-        body_rate_dps: [0.0, 0.0, 0.0]  # inertially non-rotating
-        body_rate_frame: inertial
-logs:
-  nesc:
-    file: nesc_case_01.csv
+    template: nesc_body
+    modules:
+      self:
+        params:
+          vehicle_file: data/vehicles/nesc_sphere.yaml
+          vehicle:
+            aero:
+              high:
+                cd0: 0.0  # check case 1 has no drag (TM; reference aero_bodyForce = 0)
+          initial:
+            position_enu_m: [0.0, 0.0, 9144.0]  # 30,000 ft above the ellipsoid at lat = lon = 0
+            velocity_enu_mps: [0.0, 0.0, 0.0]  # at rest relative to the Earth
+            euler_deg: [0.0, 0.0, 0.0]  # body x north, z down
+            body_rate_dps: [0.0, 0.0, 0.0]  # inertially non-rotating
+            body_rate_frame: inertial
+templates:
+  nesc_body:
+    logs:
+      nesc:
+        file: nesc_case_01.csv

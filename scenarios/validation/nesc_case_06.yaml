@@ -8,16 +8,21 @@ include:
 scenario:
   name: nesc_case_06
   description: NESC check case 6, dropped sphere with CD 0.1, rotating WGS-84 Earth
-modules:
+vehicles:
   body:
-    params:
-      vehicle_file: data/vehicles/nesc_sphere.yaml  # CD = 0.1 from the file
-      initial:
-        position_enu_m: [0.0, 0.0, 9144.0]  # 30,000 ft above the ellipsoid at lat = lon = 0
-        velocity_enu_mps: [0.0, 0.0, 0.0]  # at rest relative to the Earth
-        euler_deg: [0.0, 0.0, 0.0]
-        body_rate_dps: [0.0, 0.0, 0.0]  # inertially non-rotating
-        body_rate_frame: inertial
-logs:
-  nesc:
-    file: nesc_case_06.csv
+    template: nesc_body
+    modules:
+      self:
+        params:
+          vehicle_file: data/vehicles/nesc_sphere.yaml  # CD = 0.1 from the file
+          initial:
+            position_enu_m: [0.0, 0.0, 9144.0]  # 30,000 ft above the ellipsoid at lat = lon = 0
+            velocity_enu_mps: [0.0, 0.0, 0.0]  # at rest relative to the Earth
+            euler_deg: [0.0, 0.0, 0.0]
+            body_rate_dps: [0.0, 0.0, 0.0]  # inertially non-rotating
+            body_rate_frame: inertial
+templates:
+  nesc_body:
+    logs:
+      nesc:
+        file: nesc_case_06.csv

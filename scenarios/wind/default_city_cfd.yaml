@@ -13,25 +13,27 @@ include:
 scenario:
   name: default_city_cfd
   description: S1000 city-block loop over the procedural city in its CFD wind field (WSW, 5 m/s at 10 m)
-modules:
-  wind:
-    type: wind_field
-    rate_group: flight
-    params:
-      profile: log_law
-      speed_mps: 5.0              # at reference_height_m, as the CFD inflow
-      from_deg: 247.5             # meteorological: from the WSW, as the CFD inflow
-      reference_height_m: 10.0
-      roughness_length_m: 0.5
-      field_file: data/wind/procedural_seed1_cfd.vtk
-      field_combine: replace      # the CFD solution is the whole mean flow where it exists
-      field_outside: profile
-connections:
-  uav1.wind_enu_mps: wind.wind_enu_mps
-  wind.truth: uav1.truth
-logs:
-  wind:
-    file: wind.csv
-    rate_hz: 10
-    variables: ["wind.wind_enu_mps.*", "wind.inside_solid", "uav1.truth.position_enu_m.*",
-                "uav1.truth.roll_rad", "uav1.truth.pitch_rad"]
+templates:
+  s1000:
+    modules:
+      wind:   # the wind at this vehicle's position
+        type: wind_field
+        rate_group: flight
+        params:
+          profile: log_law
+          speed_mps: 5.0              # at reference_height_m, as the CFD inflow
+          from_deg: 247.5             # meteorological: from the WSW, as the CFD inflow
+          reference_height_m: 10.0
+          roughness_length_m: 0.5
+          field_file: data/wind/procedural_seed1_cfd.vtk
+          field_combine: replace      # the CFD solution is the whole mean flow where it exists
+          field_outside: profile
+    connections:
+      self.wind_enu_mps: wind.wind_enu_mps
+      wind.truth: self.truth
+    logs:
+      wind:
+        file: wind.csv
+        rate_hz: 10
+        variables: ["wind.wind_enu_mps.*", "wind.inside_solid", "self.truth.position_enu_m.*",
+                    "self.truth.roll_rad", "self.truth.pitch_rad"]

@@ -192,6 +192,101 @@ TEST_F(IncludeTest, IncludeMustNameFilesAndFilesMustHoldMaps) {
   EXPECT_THAT(input_error_message([&] { load_file(dir_ / "absent.yaml"); }), HasSubstr("cannot read file"));
 }
 
+// A default city swapped for a file: `!replace` takes the inherited map wholesale instead
+// of merging into it, `!delete` removes the inherited key; siblings are untouched.
+const char* const kCityBase = R"(world:
+  origin: {latitude_deg: 60.17, longitude_deg: 24.94}
+  city:
+    source: procedural
+    procedural: {seed: 1, blocks_east: 8}
+  traffic: {cars: 40}
+)";
+
+TEST_F(IncludeTest, ReplaceTakesTheInheritedMapWholesale) {
+  write("city.yaml", kCityBase);
+  const fs::path main = write("main.yaml", R"(include: city.yaml
+world:
+  city: !replace {source: data/cities/helsinki.osm.pbf}
+)");
+  const Node root = load_file(main);
+  const Node& city = at(at(root, "world"), "city");
+  ASSERT_EQ(city.entries().size(), 1u);  // no `procedural:` left over
+  EXPECT_EQ(at(city, "source").text(), "data/cities/helsinki.osm.pbf");
+  EXPECT_EQ(city.directive(), Node::Directive::kMerge);  // resolved
+  EXPECT_EQ(at(at(at(root, "world"), "traffic"), "cars").text(), "40");
+  // Negative control: without the tag the maps merge and `procedural:` survives.
+  const Node merged = load_file(write("plain.yaml", "include: city.yaml\nworld:\n  city: {source: x.osm}\n"));
+  EXPECT_NE(at(at(merged, "world"), "city").find("procedural"), nullptr);
+}
+
+TEST_F(IncludeTest, DeleteRemovesTheInheritedKey) {
+  write("city.yaml", kCityBase);
+  const fs::path main = write("main.yaml", "include: city.yaml\nworld:\n  city: !delete\n  traffic: !delete null\n");
+  const Node root = load_file(main);
+  const Node& world = at(root, "world");
+  EXPECT_EQ(world.find("city"), nullptr);
+  EXPECT_EQ(world.find("traffic"), nullptr);
+  EXPECT_NE(world.find("origin"), nullptr);
+  // The whole section, replaced by a file city.
+  const Node swapped = load_file(write(
+      "swapped.yaml", "include: city.yaml\nworld: !replace\n  city: {source: data/cities/helsinki.osm.pbf}\n"));
+  ASSERT_EQ(at(swapped, "world").entries().size(), 1u);
+  EXPECT_EQ(at(at(at(swapped, "world"), "city"), "source").text(), "data/cities/helsinki.osm.pbf");
+}
+
+// Directives act on everything merged before them in include order (depth first), however
+// deep the file that carries them: top includes [city, mid], mid includes [no_city].
+TEST_F(IncludeTest, DirectivesWorkThroughAnyDepthOfIncludes) {
+  write("city.yaml", kCityBase);
+  write("no_city.yaml", "world:\n  city: !delete\n");
+  write("mid.yaml", "include: no_city.yaml\nworld:\n  traffic: {cars: 5}\n");
+  const Node deleted = load_file(write("top.yaml", "include: [city.yaml, mid.yaml]\n"));
+  EXPECT_EQ(at(deleted, "world").find("city"), nullptr);
+  EXPECT_EQ(at(at(at(deleted, "world"), "traffic"), "cars").text(), "5");
+
+  // A value set after a delete does not merge with what came before the delete.
+  write("file_city.yaml", "include: no_city.yaml\nworld:\n  city: {source: a.osm}\n");
+  const Node refilled = load_file(write("top2.yaml", "include: [city.yaml, file_city.yaml]\n"));
+  const Node& city = at(at(refilled, "world"), "city");
+  ASSERT_EQ(city.entries().size(), 1u);
+  EXPECT_EQ(at(city, "source").text(), "a.osm");
+
+  // A `!replace` deep down replaces at the outer level too, and later plain keys merge on top.
+  write("replacing.yaml", "world:\n  city: !replace {source: b.osm}\n");
+  write("mid3.yaml", "include: replacing.yaml\nworld:\n  city: {origin_note: x}\n");
+  const Node replaced = load_file(write("top3.yaml", "include: [city.yaml, mid3.yaml]\n"));
+  const Node& city3 = at(at(replaced, "world"), "city");
+  ASSERT_EQ(city3.entries().size(), 2u);
+  EXPECT_EQ(at(city3, "source").text(), "b.osm");
+  EXPECT_EQ(city3.find("procedural"), nullptr);
+}
+
+TEST_F(IncludeTest, DirectiveErrorsNameFileLineAndKey) {
+  write("city.yaml", kCityBase);
+  const auto error = [&](const std::string& name, const std::string& text) {
+    const fs::path file = write(name, text);
+    return input_error_message([&] { load_file(file); });
+  };
+  // Nothing to delete (a misspelt key must not pass silently).
+  EXPECT_THAT(error("typo.yaml", "include: city.yaml\nworld:\n  ctiy: !delete\n"),
+              HasSubstr("typo.yaml:3:3: world.ctiy: '!delete': no earlier file sets 'world.ctiy'"));
+  EXPECT_THAT(error("unknown.yaml", "include: city.yaml\nworld:\n  city: !replce {source: a.osm}\n"),
+              HasSubstr("unknown.yaml:3:3: world.city: unknown tag '!replce' (known: !replace, !delete)"));
+  EXPECT_THAT(error("standard.yaml", "a: !!int 5\n"), HasSubstr("standard.yaml:1:4: a: unknown tag '!!int'"));
+  EXPECT_THAT(error("valued.yaml", "include: city.yaml\nworld:\n  city: !delete {a: 1}\n"),
+              HasSubstr("valued.yaml:3:3: world.city: '!delete' takes no value"));
+  EXPECT_THAT(error("valued2.yaml", "include: city.yaml\nworld: {traffic: !delete 5}\n"),
+              HasSubstr("valued2.yaml:2:9: world.traffic: '!delete' takes no value"));
+  EXPECT_THAT(error("scalar.yaml", "a: !replace 5\n"),
+              HasSubstr("scalar.yaml:1:4: a: '!replace' applies to a map or a sequence"));
+  EXPECT_THAT(error("key.yaml", "!replace a: 1\n"), HasSubstr("key.yaml:1:1: a map key cannot carry a tag"));
+  EXPECT_THAT(error("item.yaml", "a: [1, !delete]\n"),
+              HasSubstr("item.yaml:1:8: a[1]: '!delete' removes a map key, not a sequence item"));
+  // Inline text too.
+  EXPECT_THAT(input_error_message([] { parse_string("x: !delete\n", "inline.yaml"); }),
+              HasSubstr("inline.yaml:1:1: x: '!delete': no earlier file sets 'x'"));
+}
+
 const SourceLocation kCommandLine{"--set", 0, 0, ""};
 
 Node sample() {
@@ -274,6 +369,30 @@ TEST(ApplyOverride, BadPathsAndValuesAreErrorsAtTheOrigin) {
               StartsWith("--set: vehicle.mass_kg: value '[1,' is not valid YAML: malformed YAML"));
   // Failed assignments change nothing, not even the maps they would have created.
   EXPECT_EQ(root, sample());
+}
+
+TEST(ApplyOverride, DeleteRemovesAKeyAndReplaceIsTheDefault) {
+  Node root = sample();
+  apply_override(root, "vehicle.mass_kg=!delete", kCommandLine);
+  EXPECT_EQ(at(root, "vehicle").find("mass_kg"), nullptr);
+  EXPECT_NE(at(root, "vehicle").find("rotors"), nullptr);
+  apply_override(root, "vehicle=!replace {mass_kg: 3}", kCommandLine);
+  EXPECT_EQ(at(root, "vehicle").entries().size(), 1u);
+  EXPECT_EQ(at(root, "vehicle").directive(), Node::Directive::kMerge);
+
+  Node fresh = sample();
+  const auto error = [&](std::string_view assignment) {
+    return input_error_message([&] { apply_override(fresh, assignment, kCommandLine); });
+  };
+  EXPECT_EQ(error("vehicle.masss_kg=!delete"),
+            "--set: vehicle.masss_kg: '!delete': there is no 'vehicle.masss_kg' to delete");
+  EXPECT_THAT(error("nothing.here=!delete"), HasSubstr("there is no 'nothing.here' to delete"));
+  EXPECT_THAT(error("wind.x=!delete"), HasSubstr("there is no 'wind.x' to delete"));
+  EXPECT_THAT(error("vehicle.rotors[0]=!delete"), HasSubstr("not a sequence item"));
+  EXPECT_THAT(error("vehicle={mass_kg: !delete}"),
+              HasSubstr("--set: vehicle: value '{mass_kg: !delete}': '!delete': no earlier file sets"));
+  EXPECT_THAT(error("vehicle=!bogus {}"), HasSubstr("unknown tag '!bogus'"));
+  EXPECT_EQ(fresh, sample());
 }
 
 TEST(ToYaml, RoundTripsToAnEqualTree) {

@@ -7,7 +7,7 @@ foreach(plugin bad_abi throwing)
 endforeach()
 
 canyon_add_test(runtime_test
-  SOURCES registry_test.cpp ports_test.cpp scheduler_test.cpp plugin_test.cpp
+  SOURCES registry_test.cpp ports_test.cpp scheduler_test.cpp plugin_test.cpp live_parameters_test.cpp
   LIBS canyon_runtime)
 add_dependencies(runtime_test canyon_example_plugin canyon_test_plugin_bad_abi
                  canyon_test_plugin_throwing)

@@ -1,2 +1,2 @@
-canyon_add_test(sim_test SOURCES simulation_test.cpp world_config_test.cpp LIBS canyon_sim)
+canyon_add_test(sim_test SOURCES simulation_test.cpp world_config_test.cpp vehicles_test.cpp LIBS canyon_sim)
 add_dependencies(sim_test canyon_example_plugin)

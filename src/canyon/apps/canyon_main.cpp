@@ -58,11 +58,16 @@ int main(int argc, char** argv) {
   world_cmd->add_option("--obj", world.obj, "write the geometry as OBJ");
   world_cmd->add_option("--geojson", world.geojson, "write the footprints as GeoJSON");
   world_cmd->add_option("--gltf", world.gltf, "write the geometry as glTF 2.0 (.gltf text, .glb binary)");
+  world_cmd->add_option("--origin", world.origin,
+                         "lat,lon[,alt]: export in this origin's ENU frame (deg, deg, m above the ellipsoid; "
+                         "default: the file's centre)");
   world_cmd->add_flag("--warnings", world.warnings, "list every import warning");
 
   std::string plot_dir;
   auto* plot_cmd = app.add_subcommand("plot", "plot a run's logs to PNG files next to them");
   plot_cmd->add_option("out_dir", plot_dir, "output directory of a run")->required();
+  std::vector<std::string> plot_vehicles;
+  plot_cmd->add_option("--vehicle", plot_vehicles, "also plot this vehicle's own logs (fleet runs; repeatable)");
 
   try {
     app.parse(argc, argv);
@@ -76,7 +81,7 @@ int main(int argc, char** argv) {
     if (*describe_cmd) return command_describe(describe_file);
     if (*list_cmd) return command_list(list);
     if (*trim_cmd) return command_trim(trim);
-    if (*plot_cmd) return command_plot(plot_dir);
+    if (*plot_cmd) return command_plot(plot_dir, plot_vehicles);
     if (*world_cmd) return command_world(world);
   } catch (const canyon::InputError& e) {
     std::fprintf(stderr, "canyon: error: %s\n", e.what());

@@ -1,11 +1,14 @@
 #include "canyon/apps/commands.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <optional>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <sys/wait.h>  // WEXITSTATUS of std::system (command_plot)
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -41,8 +44,10 @@ int command_run(const RunArgs& args) {
   options.realtime_factor = args.realtime_factor;
   auto simulation = sim::Simulation::from_file(args.scenario, options, factory);
   if (!args.quiet) {
-    std::printf("canyon: running '%s' for %.3f s (%zu modules) -> %s\n", simulation->name().c_str(),
+    const std::size_t vehicles = simulation->vehicles().vehicles.size();
+    std::printf("canyon: running '%s' for %.3f s (%zu modules%s) -> %s\n", simulation->name().c_str(),
                 simulation->duration_s(), simulation->scheduler().modules().size(),
+                vehicles > 0 ? fmt::format(", {} vehicles", vehicles).c_str() : "",
                 simulation->out_dir().string().c_str());
   }
   const sim::RunStatus status = simulation->run();
@@ -52,8 +57,26 @@ int command_run(const RunArgs& args) {
     return 3;
   }
   if (!args.quiet) {
-    std::printf("canyon: completed; wrote %s/summary.json\n", simulation->out_dir().string().c_str());
-    for (const auto& e : simulation->events()) std::printf("  event t=%.3f s: %s\n", e.time_s, e.text.c_str());
+    // A fleet raises thousands of events: the console shows the first, summary.json all.
+    constexpr std::size_t kConsoleEvents = 30;
+    const auto& events = simulation->events();
+    for (std::size_t i = 0; i < events.size() && i < kConsoleEvents; ++i) {
+      std::printf("  event t=%.3f s: %s\n", events[i].time_s, events[i].text.c_str());
+    }
+    if (events.size() > kConsoleEvents) std::printf("  ... %zu more events in summary.json\n", events.size() - kConsoleEvents);
+  }
+  // Reaching the end time is not flying the mission: say which it was.
+  const auto missions = simulation->mission_summary();
+  if (missions.missions > 0 && missions.complete < missions.missions) {
+    std::fprintf(stderr, "canyon: run ended with %zu of %zu missions NOT complete (mission_complete: false in %s/summary.json)\n",
+                 missions.missions - missions.complete, missions.missions, simulation->out_dir().string().c_str());
+    for (std::size_t i = 0; i < missions.incomplete.size() && i < 5; ++i) {
+      std::fprintf(stderr, "  %s\n", missions.incomplete[i].c_str());
+    }
+  } else if (!args.quiet) {
+    std::printf("canyon: completed%s; wrote %s/summary.json\n",
+                missions.missions > 0 ? fmt::format(" ({} of {} missions complete)", missions.complete, missions.missions).c_str() : "",
+                simulation->out_dir().string().c_str());
   }
   return 0;
 }
@@ -179,28 +202,91 @@ int command_trim(const TrimArgs& args) {
   return r.status == models::TrimStatus::kConverged ? 0 : 3;
 }
 
+namespace {
+
+/// `--origin lat,lon[,alt]`: degrees, degrees, metres above the ellipsoid (default 0).
+models::Geodetic parse_origin(const std::string& text) {
+  const SourceLocation where{"--origin"};
+  std::vector<double> values;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', begin), text.size());
+    const std::string item = text.substr(begin, comma - begin);
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || item.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(value)) {
+      throw InputError(where, "expected latitude_deg,longitude_deg[,altitude_m], got '" + text + "'");
+    }
+    values.push_back(value);
+    begin = comma + 1;
+  }
+  if (values.size() < 2 || values.size() > 3) {
+    throw InputError(where, "expected latitude_deg,longitude_deg[,altitude_m], got '" + text + "'");
+  }
+  if (std::abs(values[0]) > 90.0) throw InputError(where, fmt::format("latitude {} deg is outside [-90, 90]", values[0]));
+  if (std::abs(values[1]) > 180.0) {
+    throw InputError(where, fmt::format("longitude {} deg is outside [-180, 180]", values[1]));
+  }
+  return {units::deg_to_rad(values[0]), units::deg_to_rad(values[1]), values.size() == 3 ? values[2] : 0.0};
+}
+
+}  // namespace
+
 int command_world(const WorldArgs& args) {
   namespace w = models::world;
   const auto t0 = std::chrono::steady_clock::now();
+  const std::optional<models::Geodetic> given_origin =
+      args.origin.empty() ? std::nullopt : std::optional<models::Geodetic>(parse_origin(args.origin));
   std::optional<w::WorldBuilder> builder;
   w::ImportReport report;
   if (args.source == "procedural") {
-    builder.emplace(models::Geodetic{});
+    builder.emplace(given_origin.value_or(models::Geodetic{}));
     w::ProceduralCityParams p;
     p.seed = args.seed;
     const std::size_t n = w::add_procedural_city(*builder, p);
     report.objects_added = n;
   } else {
     const w::CityData city = sim::import_city_file(args.source);
-    const auto origin = city.center();
-    if (!origin) throw InputError(SourceLocation{args.source}, "no usable geometry");
-    builder.emplace(*origin);
+    const auto centre = city.center();
+    if (!centre) throw InputError(SourceLocation{args.source}, "no usable geometry");
+    // With --origin the city lands in that frame: exports overlay a run with that origin.
+    builder.emplace(given_origin.value_or(*centre));
     report = builder->add_city(city);
   }
   const w::World world = builder->build();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("world from %s: %zu buildings, %zu objects, loaded in %.3f s\n", args.source.c_str(),
               world.count(w::ObjectKind::kBuilding), world.objects().size(), seconds);
+  const models::Geodetic& origin = world.origin();
+  std::printf("  origin: latitude %.7f deg, longitude %.7f deg, altitude %.2f m (%s)\n",
+              units::rad_to_deg(origin.lat_rad), units::rad_to_deg(origin.lon_rad), origin.alt_m,
+              given_origin ? "--origin" : args.source == "procedural" ? "default" : "centre of the file");
+  // Extent of everything but the ground and the moving actors (their bounds are in their
+  // own body frame), in the frame every export uses.
+  std::optional<w::Aabb> extent;
+  std::size_t counted = 0;
+  for (const auto& object : world.objects()) {
+    if (object.kind == w::ObjectKind::kGround || object.kind == w::ObjectKind::kActor) continue;
+    ++counted;
+    if (!extent) {
+      extent = object.bounds;
+    } else {
+      extent->min_m = extent->min_m.cwiseMin(object.bounds.min_m);
+      extent->max_m = extent->max_m.cwiseMax(object.bounds.max_m);
+    }
+  }
+  if (extent) {
+    std::printf("  ENU extent of %zu buildings and objects [m]: east %.1f .. %.1f, north %.1f .. %.1f, up %.1f .. %.1f\n",
+                counted, extent->min_m.x(), extent->max_m.x(), extent->min_m.y(), extent->max_m.y(),
+                extent->min_m.z(), extent->max_m.z());
+  } else {
+    std::printf("  ENU extent: no buildings or objects\n");
+  }
   std::printf("  features read %zu, skipped %zu; heights from tags %zu, from levels %zu, defaulted %zu; %zu warnings\n",
               report.features_read, report.features_skipped, report.heights_from_tag, report.heights_from_levels,
               report.heights_defaulted, report.warnings.size());
@@ -222,14 +308,25 @@ int command_world(const WorldArgs& args) {
   return 0;
 }
 
-int command_plot(const std::string& out_dir) {
+int command_plot(const std::string& out_dir, const std::vector<std::string>& vehicles) {
   if (!fs::is_directory(out_dir)) throw InputError(SourceLocation{out_dir}, "not a run output directory");
   const fs::path script = fs::path(CANYON_SOURCE_DIR) / "python" / "canyon_plot.py";
   // Debian's interpreter has python3-matplotlib; a python3 earlier on PATH may not.
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string cmd = fmt::format("{} '{}' '{}'", python, script.string(), out_dir);
+  // Arguments go through the shell in single quotes; a quote inside one is closed, escaped
+  // and reopened.
+  auto quoted = [](const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+  };
+  std::string cmd = fmt::format("{} {} {}", python, quoted(script.string()), quoted(out_dir));
+  for (const std::string& v : vehicles) cmd += " --vehicle " + quoted(v);
   const int rc = std::system(cmd.c_str());
-  return rc == 0 ? 0 : 3;
+  if (rc == -1 || !WIFEXITED(rc)) return 3;
+  // The script exits 2 on bad input (missing log, unknown vehicle): the CLI's "bad input".
+  const int status = WEXITSTATUS(rc);
+  return status == 0 ? 0 : status == 2 ? 2 : 3;
 }
 
 }  // namespace canyon::apps

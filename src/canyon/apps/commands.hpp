@@ -42,6 +42,9 @@ struct WorldArgs {
   std::string obj;      ///< write the geometry as OBJ
   std::string geojson;  ///< write the footprints as GeoJSON
   std::string gltf;     ///< write the geometry as glTF 2.0 (.glb: binary)
+  /// "lat_deg,lon_deg[,alt_m]": the ENU frame of every export and of the printed extent
+  /// (a run with this scenario origin overlays the exports); empty: the file's centre.
+  std::string origin;
   bool warnings = false;
 };
 
@@ -50,6 +53,8 @@ int command_world(const WorldArgs& args);
 int command_describe(const std::string& file);
 int command_list(const ListArgs& args);
 int command_trim(const TrimArgs& args);
-int command_plot(const std::string& out_dir);
+/// Runs python/canyon_plot.py on `out_dir`; `vehicles` are passed as `--vehicle NAME` (fleet
+/// runs: per-vehicle plots of OUT/NAME/). Returns 0, 2 (bad input, from the script) or 3.
+int command_plot(const std::string& out_dir, const std::vector<std::string>& vehicles = {});
 
 }  // namespace canyon::apps

@@ -97,7 +97,7 @@ void Node::set_key_path(const std::string& key) {
 }
 
 bool operator==(const Node& a, const Node& b) {
-  return a.kind_ == b.kind_ && a.text_ == b.text_ && a.quoted_ == b.quoted_ &&
+  return a.kind_ == b.kind_ && a.directive_ == b.directive_ && a.text_ == b.text_ && a.quoted_ == b.quoted_ &&
          a.items_ == b.items_ && a.entries_ == b.entries_;
 }
 
@@ -218,14 +218,33 @@ void apply_override(Node& root, std::string_view assignment, const SourceLocatio
   const std::vector<PathStep> steps = parse_path(path, where);
 
   Node value = Node::null(where);
-  try {
-    value = parse_document(text, origin.file);
-  } catch (const InputError& e) {
-    // The parser located the error inside the value text; the user needs the assignment.
-    throw InputError(where, "value '" + std::string(text) +
-                                "' is not valid YAML: " + message_without_location(e));
+  const std::size_t first = text.find_first_not_of(" \t");
+  const std::string_view trimmed =
+      first == std::string_view::npos ? std::string_view() : text.substr(first, text.find_last_not_of(" \t") + 1 - first);
+  if (trimmed == "!delete") {
+    value.set_directive(Node::Directive::kDelete);  // yaml-cpp drops the tag of a bare `!delete` document
+  } else {
+    try {
+      value = parse_document(text, origin.file);
+    } catch (const InputError& e) {
+      // The parser located the error inside the value text; the user needs the assignment.
+      throw InputError(where, "value '" + std::string(text) +
+                                  "' is not valid YAML: " + message_without_location(e));
+    }
   }
   value.set_origin(origin);
+  // The value replaces wholesale anyway; `!delete` at its top removes the key instead, and
+  // one inside it has nothing to remove (resolve_directives says so).
+  const bool remove = value.directive() == Node::Directive::kDelete;
+  if (remove) {
+    value.set_directive(Node::Directive::kMerge);
+  } else {
+    try {
+      resolve_directives(value);
+    } catch (const InputError& e) {
+      throw InputError(where, "value '" + std::string(text) + "': " + message_without_location(e));
+    }
+  }
 
   // Edit a copy so that a failed assignment leaves `root` untouched (config trees are small).
   Node edited = root;
@@ -243,12 +262,18 @@ void apply_override(Node& root, std::string_view assignment, const SourceLocatio
         throw InputError(where, "index " + std::to_string(*step.index) + " is past the end of " +
                                     at + " (" + std::to_string(node->items().size()) + " items)");
       }
+      if (last && remove) {
+        throw InputError(where, "'!delete' removes a map key, not a sequence item");
+      }
       if (last) {
         node->set_item(*step.index, std::move(value));
       } else {
         node = node->item(*step.index);
       }
       continue;
+    }
+    if (remove && (node->is_null() || (node->is_map() && node->find(step.key) == nullptr))) {
+      throw InputError(where, "'!delete': there is no '" + std::string(path) + "' to delete");
     }
     if (node->is_null()) {  // `wind:` with nothing under it becomes a map
       SourceLocation created = origin;
@@ -259,7 +284,9 @@ void apply_override(Node& root, std::string_view assignment, const SourceLocatio
       throw InputError(where, "cannot set key '" + step.key + "' inside " + at + ": it is " +
                                   kind_name(*node) + ", not a map");
     }
-    if (last) {
+    if (last && remove) {
+      node->erase(step.key);
+    } else if (last) {
       node->set(step.key, std::move(value));
     } else {
       if (node->find(step.key) == nullptr) node->set(step.key, Node::map(origin));

@@ -32,6 +32,16 @@ class Node {
  public:
   enum class Kind { kNull, kScalar, kSequence, kMap };
   using Entry = std::pair<std::string, Node>;
+  /// How a map value combines with what files merged before it set under the same key
+  /// (YAML tags `!replace` / `!delete`; docs/config.md, "Replacing and deleting inherited
+  /// keys"). Only trees still being merged carry anything but kMerge: load_file,
+  /// parse_string and apply_override resolve them.
+  enum class Directive {
+    kMerge,    ///< untagged: maps merge key by key, anything else replaces
+    kReplace,  ///< `!replace`: replaces the inherited value wholesale, maps included
+    kDelete,   ///< `!delete` (a null): removes the inherited key; nothing removed yet
+    kDeleted,  ///< a `!delete` that has removed an inherited value
+  };
 
   static Node null(SourceLocation where);
   /// `quoted` is true for quoted and block scalars: they are always strings, never numbers.
@@ -45,6 +55,8 @@ class Node {
   bool is_sequence() const { return kind_ == Kind::kSequence; }
   bool is_map() const { return kind_ == Kind::kMap; }
   const SourceLocation& location() const { return where_; }
+  Directive directive() const { return directive_; }
+  void set_directive(Directive directive) { directive_ = directive; }
 
   /// Scalar text. Precondition: is_scalar() (else InternalError).
   const std::string& text() const;
@@ -76,7 +88,7 @@ class Node {
   /// the node's position.
   void set_location(SourceLocation where) { where_ = std::move(where); }
 
-  /// Compares values only (kind, text, quoting, children), not locations.
+  /// Compares values only (kind, text, quoting, directive, children), not locations.
   friend bool operator==(const Node& a, const Node& b);
 
  private:
@@ -84,6 +96,7 @@ class Node {
   void set_key_path(const std::string& key);
 
   Kind kind_;
+  Directive directive_ = Directive::kMerge;
   SourceLocation where_;
   std::string text_;
   bool quoted_ = false;
@@ -102,9 +115,11 @@ struct LoadOptions {
 
 /// Parses one YAML document from `file` and resolves its top-level `include:`
 /// (a string or a list of strings). Included documents merge first, in the listed order,
-/// then the file's own keys override: maps merge recursively, anything else replaces.
-/// Throws InputError for unreadable files, malformed YAML, duplicate keys, more than one
-/// document, missing includes and include cycles.
+/// then the file's own keys override: maps merge recursively, anything else replaces;
+/// `key: !replace value` replaces even a map, `key: !delete` removes the inherited key, at
+/// any depth of includes. Throws InputError for unreadable files, malformed YAML, duplicate
+/// keys, more than one document, missing includes, include cycles, unknown tags and a
+/// `!delete` of a key no earlier file sets.
 Node load_file(const std::filesystem::path& file, const LoadOptions& opts = {});
 
 /// Like load_file for inline text; `name` stands for the file in locations. Relative
@@ -112,11 +127,20 @@ Node load_file(const std::filesystem::path& file, const LoadOptions& opts = {});
 Node parse_string(std::string_view text, std::string name, const LoadOptions& opts = {});
 
 /// Merges `over` into `base` the way includes merge: maps merge key by key, anything else
-/// (scalar, sequence, null, or a change of kind) replaces. Both must be maps.
+/// (scalar, sequence, null, or a change of kind) replaces. Both must be maps. Directives
+/// stay in the result (a `!delete` as a marker, a `!replace` on its value) so that `base`
+/// can itself be merged over earlier files; resolve_directives finishes the tree.
 void merge_into(Node& base, const Node& over);
 
+/// Finishes a merged tree: drops `!delete` markers that removed something and clears
+/// `!replace`. Throws InputError at a `!delete` that removed nothing (no earlier file sets
+/// that key: a typo must not pass silently) or that is a sequence item.
+void resolve_directives(Node& root);
+
 /// Applies a command-line assignment `a.b[2].c=value` to `root`. The value is parsed as
-/// YAML (`x=[1,2,3]` sets a sequence) and replaces what was there, maps included. Missing
+/// YAML (`x=[1,2,3]` sets a sequence) and replaces what was there, maps included
+/// (`x=!replace {...}` says the same); `a.b=!delete` removes the key `b` (an error if it is
+/// absent or a sequence item). Missing
 /// intermediate maps are created; an index past the end of a sequence, a path through a
 /// scalar, or a malformed assignment is an InputError at `origin`. The new nodes are located
 /// at `origin` (e.g. file "--set") with their own key paths. On error `root` is unchanged;

@@ -45,25 +45,42 @@ class TreeBuilder : public YAML::EventHandler {
                 const std::string& value) override {
     if (deferred_) return;
     if (expecting_key()) {
+      if (!untagged(tag, true)) {
+        throw InputError(located(mark), "a map key cannot carry a tag ('" + shown(tag) + "')");
+      }
       begin_key(mark, value);
       return;
     }
+    const Node::Directive directive = directive_of(tag, located(mark));
+    if (directive == Node::Directive::kDelete) {
+      // `key: !delete` comes as an empty scalar, `key: !delete null` as "null".
+      if (!value.empty() && value != "~" && value != "null" && value != "Null" && value != "NULL") {
+        throw InputError(located(at_key(mark)), "'!delete' takes no value (write `key: !delete`)");
+      }
+      Node marker = Node::null(located(at_key(mark)));
+      marker.set_directive(directive);
+      add(std::move(marker), anchor);
+      return;
+    }
+    if (directive == Node::Directive::kReplace) {
+      throw InputError(located(mark), "'!replace' applies to a map or a sequence (a scalar always replaces)");
+    }
     // yaml-cpp tags quoted and block scalars "!" (non-specific) and `!!str` as the full tag.
-    const bool quoted = tag == "!" || tag == "tag:yaml.org,2002:str";
+    const bool quoted = tag == "!" || tag == kStringTag;
     add(Node::scalar(value, quoted, located(mark)), anchor);
   }
 
-  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
                        YAML::EmitterStyle::value) override {
     if (!accept_value(mark)) return;
-    open_.push_back({Node::sequence(located(at_key(mark))), anchor, std::nullopt, {}});
+    open_.push_back({collection(Node::sequence(located(at_key(mark))), tag), anchor, std::nullopt, {}});
   }
   void OnSequenceEnd() override { close(); }
 
-  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+  void OnMapStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
                   YAML::EmitterStyle::value) override {
     if (!accept_value(mark)) return;
-    open_.push_back({Node::map(located(at_key(mark))), anchor, std::nullopt, {}});
+    open_.push_back({collection(Node::map(located(at_key(mark))), tag), anchor, std::nullopt, {}});
   }
   void OnMapEnd() override { close(); }
 
@@ -74,6 +91,41 @@ class TreeBuilder : public YAML::EventHandler {
     std::optional<std::string> key;  ///< maps: the key whose value comes next
     YAML::Mark key_mark;
   };
+
+  static constexpr std::string_view kStringTag = "tag:yaml.org,2002:str";
+  static constexpr std::string_view kStandardPrefix = "tag:yaml.org,2002:";
+
+  /// yaml-cpp reports an untagged plain node as "?" and a quoted or block scalar as "!";
+  /// `!!str` on a scalar only says what quoting says.
+  static bool untagged(const std::string& tag, bool scalar) {
+    return tag.empty() || tag == "?" || tag == "!" || (scalar && tag == kStringTag);
+  }
+
+  /// A tag as the user wrote it: `!!int` rather than yaml-cpp's expanded form.
+  static std::string shown(const std::string& tag) {
+    if (tag.rfind(kStandardPrefix, 0) == 0) return "!!" + tag.substr(kStandardPrefix.size());
+    return tag;
+  }
+
+  /// The merge directive a value's tag asks for; any other tag is an error, so a misspelt
+  /// `!replace` does not silently merge.
+  /// `where` is the node's location (a scalar's own, a collection's key).
+  static Node::Directive directive_of(const std::string& tag, const SourceLocation& where) {
+    if (untagged(tag, true)) return Node::Directive::kMerge;
+    if (tag == "!replace") return Node::Directive::kReplace;
+    if (tag == "!delete") return Node::Directive::kDelete;
+    throw InputError(where, "unknown tag '" + shown(tag) + "' (known: !replace, !delete)");
+  }
+
+  static Node collection(Node node, const std::string& tag) {
+    if (tag == kStringTag) throw InputError(node.location(), "'!!str' on a collection");
+    const Node::Directive directive = directive_of(tag, node.location());
+    if (directive == Node::Directive::kDelete) {
+      throw InputError(node.location(), "'!delete' takes no value (write `key: !delete`)");
+    }
+    node.set_directive(directive);
+    return node;
+  }
 
   bool expecting_key() const {
     return !open_.empty() && open_.back().node.is_map() && !open_.back().key;
@@ -243,16 +295,61 @@ class IncludeResolver {
 
 }  // namespace
 
+// Directives keep their marks through merging so that merging stays associative: the
+// result is as if every file were applied in include order (depth first), whichever file
+// the including happens in. A `!delete` therefore stays as a marker that also removes the
+// key from files merged under this one later, and a value set over that marker, or
+// tagged `!replace`, keeps replacing wholesale at every outer level.
 void merge_into(Node& base, const Node& over) {
+  using Directive = Node::Directive;
   for (const auto& [key, value] : over.entries()) {
     Node* existing = base.find(key);
-    if (existing != nullptr && existing->is_map() && value.is_map()) {
-      merge_into(*existing, value);
+    const bool deleted_here = existing != nullptr && (existing->directive() == Directive::kDelete ||
+                                                      existing->directive() == Directive::kDeleted);
+    if (value.directive() == Directive::kDelete || value.directive() == Directive::kDeleted) {
+      const bool removes_something =
+          value.directive() == Directive::kDeleted ||
+          (existing != nullptr && existing->directive() != Directive::kDelete);
+      Node marker = value;
+      marker.set_directive(removes_something ? Directive::kDeleted : Directive::kDelete);
+      base.set(key, std::move(marker));
+    } else if (existing != nullptr && existing->is_map() && value.is_map() &&
+               value.directive() == Directive::kMerge) {
+      merge_into(*existing, value);  // a `!replace` map stays one
     } else {
-      base.set(key, value);
+      Node replacement = value;
+      if (deleted_here && replacement.directive() == Directive::kMerge) {
+        replacement.set_directive(Directive::kReplace);  // what came before the delete stays gone
+      }
+      base.set(key, std::move(replacement));
     }
   }
   base.set_location(over.location());
+}
+
+void resolve_directives(Node& root) {
+  using Directive = Node::Directive;
+  if (root.directive() == Directive::kDelete) {
+    throw InputError(root.location(), "'!delete': no earlier file sets '" + root.location().key +
+                                          "', so there is nothing to delete");
+  }
+  if (root.directive() == Directive::kReplace) root.set_directive(Directive::kMerge);
+  if (root.is_sequence()) {
+    for (std::size_t i = 0; i < root.items().size(); ++i) {
+      Node& item = *root.item(i);
+      if (item.directive() == Directive::kDelete || item.directive() == Directive::kDeleted) {
+        throw InputError(item.location(), "'!delete' removes a map key, not a sequence item");
+      }
+      resolve_directives(item);
+    }
+  } else if (root.is_map()) {
+    std::vector<std::string> removed;
+    for (const auto& [key, value] : root.entries()) {
+      if (value.directive() == Directive::kDeleted) removed.push_back(key);
+    }
+    for (const std::string& key : removed) root.erase(key);
+    for (const auto& entry : root.entries()) resolve_directives(*root.find(entry.first));
+  }
 }
 
 
@@ -279,12 +376,16 @@ Node parse_document(std::string_view text, const std::string& file) {
 }
 
 Node load_file(const std::filesystem::path& file, const LoadOptions& opts) {
-  return IncludeResolver(opts).load(file, {file.generic_string(), 0, 0, ""});
+  Node root = IncludeResolver(opts).load(file, {file.generic_string(), 0, 0, ""});
+  resolve_directives(root);
+  return root;
 }
 
 Node parse_string(std::string_view text, std::string name, const LoadOptions& opts) {
   const fs::path dir = fs::path(name).parent_path();
-  return IncludeResolver(opts).resolve(parse_document(text, name), dir);
+  Node root = IncludeResolver(opts).resolve(parse_document(text, name), dir);
+  resolve_directives(root);
+  return root;
 }
 
 }  // namespace canyon::config

@@ -2,6 +2,7 @@ add_library(canyon_gnc
   open_loop/motor_command_profile.cpp
   control/control_allocation.cpp
   fcs/flight_control.cpp
+  fcs/hover_thrust_estimator.cpp
   fcs/fcs_module.cpp
   fcs/autopilot_panel.cpp
   fms/fms_module.cpp

@@ -30,3 +30,4 @@ foreach(part earth aero propulsion vehicle wind world contact sensors sensors_in
     target_link_libraries(canyon_models INTERFACE canyon_models_${part})
   endif()
 endforeach()
+add_subdirectory(fleet)  # canyon_fleet: separation monitor (docs/models/separation.md)

@@ -38,6 +38,17 @@ void Module::declare_parameter(ParameterSpec spec, bool* storage) {
   parameter_slots_.push_back({ScalarType::kBool, storage});
 }
 
+void Module::dispatch_parameter_written(const void* module, std::string_view path) {
+  // The registry holds owners as const void*; the hook is the module's own mutation,
+  // made between ticks (registry.hpp thread rule).
+  auto* m = const_cast<Module*>(static_cast<const Module*>(module));
+  const std::string_view relative =
+      path.size() > m->name_.size() && path.substr(0, m->name_.size()) == m->name_ && path[m->name_.size()] == '.'
+          ? path.substr(m->name_.size() + 1)
+          : path;
+  m->on_parameter_written(relative);
+}
+
 void Module::register_variables(Registry& reg) {
   reg.set_owner(this);
   const std::string prefix = name_ + ".";
@@ -52,7 +63,9 @@ void Module::register_variables(Registry& reg) {
     v.min = spec.min;
     v.max = spec.max;
     v.writable = true;
+    v.update = spec.update;
     v.data = parameter_slots_[i].data;
+    if (spec.update == ParameterUpdate::kReconfigure) v.on_written = &Module::dispatch_parameter_written;
     reg.add(std::move(v));
   }
   for (const auto& in : inputs_) in->register_fields(reg, prefix + in->name());

@@ -17,6 +17,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <typeindex>
@@ -157,13 +158,17 @@ class Input final : public InputBase {
   const T* value_ = &own_;
 };
 
-/// Metadata of a numeric parameter (constant during a run; settable before initialise).
+/// Metadata of a numeric parameter. Settable before initialise; during the run as its
+/// `update` says (ParameterUpdate, registry.hpp): refused (kInitOnly, the default), read in
+/// place by the module's step (kLive), or followed by Module::on_parameter_written
+/// (kReconfigure), which recomputes what the module derived from it.
 struct ParameterSpec {
   std::string name;
   std::string unit;
   std::string description;
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
+  ParameterUpdate update = ParameterUpdate::kInitOnly;
 };
 
 /// Base class of every module. Algorithms live in plain classes (models/, gnc/); a module
@@ -193,6 +198,13 @@ class Module {
   virtual void drain_events(std::vector<std::string>&) {}
   /// Named end-of-run figures for the run summary (energy used, minimum voltage, ...).
   virtual void report_metrics(std::vector<std::pair<std::string, double>>&) const {}
+  /// For modules that fly a mission (the FMS): whether it finished and, if not, why (e.g.
+  /// "in state 'corner_ne' when the run ended"). nullopt: this module flies no mission.
+  struct MissionOutcome {
+    bool complete = false;
+    std::string detail;
+  };
+  virtual std::optional<MissionOutcome> mission_outcome() const { return std::nullopt; }
 
   /// Non-null once the module has asked to end the run (a crash the scenario treats as
   /// final, a mission that is done): the run loop stops after the current tick and
@@ -232,6 +244,12 @@ class Module {
   void declare_parameter(ParameterSpec spec, bool* storage);
   /// Extra variables (internal states worth logging) are registered here by subclasses.
   virtual void register_states(Registry&, const std::string& /*prefix*/) {}
+  /// Called after a registry write to a kReconfigure parameter during the run (between
+  /// ticks, never concurrently with step): recompute what depends on it (reference
+  /// models, PID internals). `name_relative_to_module` is the declared name, e.g.
+  /// "gains.roll.kp". To refuse the value, throw InputError before changing anything: the
+  /// registry then restores the old value.
+  virtual void on_parameter_written([[maybe_unused]] std::string_view name_relative_to_module) {}
   /// Asks the run loop to end the run after this tick (see stop_request). Call it from
   /// step(); the first reason is kept. Allocates once, when first called.
   void request_stop(std::string reason) {
@@ -245,6 +263,8 @@ class Module {
     ScalarType type;
     void* data;
   };
+  /// Variable::on_written of kReconfigure parameters: forwards to on_parameter_written.
+  static void dispatch_parameter_written(const void* module, std::string_view path);
   std::string name_;
   bool stop_requested_ = false;
   std::string stop_reason_;

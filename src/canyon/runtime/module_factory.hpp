@@ -10,14 +10,31 @@
 #include <string_view>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "canyon/runtime/module.hpp"
 #include "canyon/runtime/resources.hpp"
 
 namespace canyon::config {
 class MapReader;
+class Node;
 }
 
 namespace canyon::runtime {
+
+/// The vehicle a module belongs to, when it was instantiated from a vehicle template
+/// (scenario `vehicles:` / `fleets:`, docs/scenarios.md "Vehicles"): the facts set once per
+/// vehicle that several of its modules need (the plant's and the estimator's start, the
+/// FMS's mission). Owned by the simulation; outlives the modules' constructors.
+struct VehicleContext {
+  std::string name;          ///< "uav7": the prefix of its modules' names and registry paths
+  std::size_t index = 0;     ///< order of the vehicle in the scenario
+  Eigen::Vector3d start_position_enu_m = Eigen::Vector3d::Zero();  ///< take-off point, local ENU
+  double start_yaw_deg = 0.0;  ///< initial yaw, the plant's `initial.euler_deg[2]` convention
+  /// The mission to fly: a scalar (mission file) or a map (an inline or generated mission);
+  /// null when the vehicle entry names none.
+  const config::Node* mission = nullptr;
+};
 
 /// What a module constructor receives: its instance name and its configuration block
 /// (the `params:` map of the module entry). The constructor reads every key it knows;
@@ -32,6 +49,8 @@ struct ModuleSpec {
   /// The run's output directory (where logs and summary.json go): modules that write
   /// files (LIDAR scans, camera images) put them under it. Empty outside a simulation.
   std::filesystem::path out_dir;
+  /// The vehicle this module is part of (null for scenario-level modules).
+  const VehicleContext* vehicle = nullptr;
   /// Resolves a data-file path named in the configuration: absolute as is, else relative
   /// to base_dir, else to each search path. Throws InputError at `where` when not found.
   std::filesystem::path resolve(const std::string& path, const SourceLocation& where) const;

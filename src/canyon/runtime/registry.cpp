@@ -67,6 +67,19 @@ std::string Registry::suggest(std::string_view path) const {
   return closest_match(path, paths);
 }
 
+namespace {
+
+/// Stores `value` (already range-checked) in the variable's own representation.
+void store(const Variable& v, double value) {
+  switch (v.type) {
+    case ScalarType::kDouble: *static_cast<double*>(v.data) = value; break;
+    case ScalarType::kInt: *static_cast<int*>(v.data) = static_cast<int>(value); break;
+    case ScalarType::kBool: *static_cast<bool*>(v.data) = value != 0.0; break;
+  }
+}
+
+}  // namespace
+
 void Registry::write(std::string_view path, double value) {
   const Variable* found = find(path);
   if (found == nullptr) {
@@ -74,10 +87,15 @@ void Registry::write(std::string_view path, double value) {
     throw InputError("unknown variable '" + std::string(path) + "'" +
                      (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
   }
-  Variable& v = *by_path_.find(path)->second;
+  const Variable& v = *found;
   if (!v.writable) {
     throw InputError("variable '" + v.path + "' is a " + std::string(to_string(v.kind)) +
                      " computed by its module and cannot be set");
+  }
+  if (running_ && v.update == ParameterUpdate::kInitOnly) {
+    throw InputError("parameter '" + v.path +
+                     "' is read only at initialisation and cannot change during the run; "
+                     "set it before the run (--set " + v.path + "=... or the scenario's set:)");
   }
   if (!std::isfinite(value)) {
     throw InputError("variable '" + v.path + "': value must be finite");
@@ -88,20 +106,28 @@ void Registry::write(std::string_view path, double value) {
                      std::to_string(v.max) + "]" + (v.unit.empty() ? "" : " " + v.unit));
   }
   switch (v.type) {
-    case ScalarType::kDouble: *static_cast<double*>(v.data) = value; break;
+    case ScalarType::kDouble: break;
     case ScalarType::kInt:
       if (value != std::floor(value) || value < static_cast<double>(std::numeric_limits<int>::min()) ||
           value > static_cast<double>(std::numeric_limits<int>::max())) {
         throw InputError("variable '" + v.path + "' is an integer (" + std::to_string(value) + " is not)");
       }
-      *static_cast<int*>(v.data) = static_cast<int>(value);
       break;
     case ScalarType::kBool:
       if (value != 0.0 && value != 1.0) {
         throw InputError("variable '" + v.path + "' is a boolean (0 or 1, true or false)");
       }
-      *static_cast<bool*>(v.data) = value != 0.0;
       break;
+  }
+  const double previous = v.read();
+  store(v, value);
+  if (running_ && v.update == ParameterUpdate::kReconfigure && v.on_written != nullptr) {
+    try {
+      v.on_written(v.owner, v.path);
+    } catch (...) {
+      store(v, previous);  // the module refused the value: keep what it runs with
+      throw;
+    }
   }
 }
 

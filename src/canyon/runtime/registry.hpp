@@ -3,6 +3,10 @@
 /// every module, by dotted path. It is the paper's "named variables" (Reflection, seed
 /// §III): tools (CLI `--set`, logs, GCS, Python) reach variables through it; the step loop
 /// does not (ports are typed pointers).
+///
+/// Thread rule: `write` (and the module hook it may call) runs only between scheduler
+/// ticks, on the thread that steps the scheduler (a test, the run loop, a tool at a
+/// pause), never while a tick's modules run. Reads of `Variable::read` are safe there too.
 
 #include <cstdint>
 #include <limits>
@@ -17,6 +21,14 @@
 namespace canyon::runtime {
 
 enum class VariableKind : std::uint8_t { kParameter, kInput, kOutput, kState };
+
+/// When a parameter's new value reaches its module, once the run has started
+/// (`Registry::begin_run`). Before it, every writable variable is simply stored.
+enum class ParameterUpdate : std::uint8_t {
+  kInitOnly,     ///< read at initialise; a write after it is refused (InputError naming the variable)
+  kLive,         ///< the module reads the storage in place every step; a write takes effect next step
+  kReconfigure,  ///< after the write, Module::on_parameter_written(name) is called (between ticks)
+};
 
 std::string_view to_string(VariableKind kind);
 std::string_view to_string(ScalarType type);
@@ -33,6 +45,13 @@ struct Variable {
   bool writable = false;  ///< parameters, unconnected inputs and settable states
   void* data = nullptr;
   const void* owner = nullptr;  ///< the module that registered it (runtime::Module*)
+  /// What a write during the run does. Inputs and states are read in place (kLive);
+  /// parameters carry their module's declaration (ParameterSpec::update). (Last, with
+  /// on_written, so positional initializers of the fields above keep working.)
+  ParameterUpdate update = ParameterUpdate::kLive;
+  /// kReconfigure: called with (owner, path) after a write during the run. A plain
+  /// function pointer, not std::function: fleets register many variables.
+  void (*on_written)(const void* owner, std::string_view path) = nullptr;
 
   double read() const;
 };
@@ -60,8 +79,14 @@ class Registry {
 
   /// Writes a value by path. Throws InputError when the path is unknown (with a
   /// suggestion), not writable, out of range, not finite, or not representable (an int
-  /// or bool given a fractional value).
+  /// or bool given a fractional value). Once the run has started, a kInitOnly parameter
+  /// is refused and a kReconfigure one calls its module's hook after the store (if the
+  /// hook throws, the old value is restored and the error passed on). Between ticks only.
   void write(std::string_view path, double value);
+  /// Marks the start of the run (end of Scheduler::initialize): from now on writes follow
+  /// each variable's ParameterUpdate.
+  void begin_run() { running_ = true; }
+  bool running() const { return running_; }
   /// Closest registered paths to `path` (edit distance), for error messages.
   std::string suggest(std::string_view path) const;
 
@@ -69,6 +94,7 @@ class Registry {
   std::vector<std::unique_ptr<Variable>> ordered_;
   std::map<std::string, Variable*, std::less<>> by_path_;
   const void* owner_ = nullptr;
+  bool running_ = false;
 };
 
 namespace detail {

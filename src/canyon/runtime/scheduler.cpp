@@ -5,16 +5,18 @@
 #include <cmath>
 #include <exception>
 #include <mutex>
+#include <queue>
 #include <thread>
 
 namespace canyon::runtime {
 
-/// Fixed pool that runs the due rate groups of one tick. Groups are independent within a
-/// tick (they read only published values of other groups), so which worker runs which
-/// group does not affect results.
+/// Fixed pool that runs the work items (partitions of due rate groups) of one tick. Items
+/// are independent within a tick (they read only their own partition live, everything else
+/// published), so which worker runs which item does not affect results.
 class WorkerPool {
  public:
-  WorkerPool(int workers, std::function<void(RateGroup&)> run)
+  using Item = Scheduler::WorkItem;
+  WorkerPool(int workers, std::function<void(const Item&)> run)
       : run_(std::move(run)), start_(workers + 1), done_(workers + 1) {
     for (int i = 0; i < workers; ++i) {
       threads_.emplace_back([this] { loop(); });
@@ -25,8 +27,8 @@ class WorkerPool {
     start_.arrive_and_wait();
     for (auto& t : threads_) t.join();
   }
-  void run(std::vector<RateGroup*>& groups) {
-    groups_ = &groups;
+  void run(const std::vector<Item>& items) {
+    items_ = &items;
     next_.store(0);
     start_.arrive_and_wait();
     work();
@@ -50,19 +52,19 @@ class WorkerPool {
   void work() {
     for (;;) {
       const std::size_t i = next_.fetch_add(1);
-      if (i >= groups_->size()) return;
+      if (i >= items_->size()) return;
       try {
-        run_(*(*groups_)[i]);
+        run_((*items_)[i]);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex_);
         if (!error_) error_ = std::current_exception();
       }
     }
   }
-  std::function<void(RateGroup&)> run_;
+  std::function<void(const Item&)> run_;
   std::vector<std::jthread> threads_;
   std::barrier<> start_, done_;
-  std::vector<RateGroup*>* groups_ = nullptr;
+  const std::vector<Item>* items_ = nullptr;
   std::atomic<std::size_t> next_{0};
   std::atomic<bool> stop_{false};
   std::mutex error_mutex_;
@@ -118,6 +120,7 @@ RateGroup& Scheduler::add_rate_group(const std::string& name, double rate_hz,
 }
 
 Module& Scheduler::add_module(std::unique_ptr<Module> module, const std::string& group) {
+  if (initialized_) throw InternalError("Scheduler::add_module after initialize");
   if (find_module(module->name()) != nullptr) {
     throw InputError("module name '" + module->name() + "' is used twice");
   }
@@ -130,23 +133,26 @@ Module& Scheduler::add_module(std::unique_ptr<Module> module, const std::string&
   }
   g->modules.push_back(module.get());
   for (const auto& out : module->outputs()) g->outputs.push_back(out.get());
+  by_name_.emplace(std::string_view(module->name()), module.get());
+  group_by_module_.emplace(module.get(), g);
   modules_.push_back(std::move(module));
   module_group_.push_back(g);
   return *modules_.back();
 }
 
 Module* Scheduler::find_module(std::string_view name) const {
-  for (const auto& m : modules_) {
-    if (m->name() == name) return m.get();
-  }
-  return nullptr;
+  const auto it = by_name_.find(name);
+  return it == by_name_.end() ? nullptr : it->second;
 }
 
 const RateGroup* Scheduler::group_of(const Module& m) const {
-  for (std::size_t i = 0; i < modules_.size(); ++i) {
-    if (modules_[i].get() == &m) return module_group_[i];
-  }
-  return nullptr;
+  const auto it = group_by_module_.find(&m);
+  return it == group_by_module_.end() ? nullptr : it->second;
+}
+
+std::size_t Scheduler::partition_of(const Module& m) const {
+  const auto it = partition_by_module_.find(&m);
+  return it == partition_by_module_.end() ? static_cast<std::size_t>(-1) : it->second;
 }
 
 void Scheduler::connect(std::string_view from, std::string_view to) {
@@ -188,53 +194,109 @@ void Scheduler::order_group(RateGroup& g) {
   // Kahn's algorithm with configuration order as the tie-break: a consumer runs after
   // every producer in its group whose outputs depend on its inputs in the same step.
   const std::size_t n = g.modules.size();
+  std::unordered_map<const Module*, std::size_t> index;
+  index.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) index.emplace(g.modules[i], i);
   std::vector<std::vector<std::size_t>> consumers(n);
   std::vector<int> pending(n, 0);
-  auto index_of = [&g](const Module* m) -> std::size_t {
-    for (std::size_t i = 0; i < g.modules.size(); ++i) {
-      if (g.modules[i] == m) return i;
-    }
-    return g.modules.size();
-  };
   for (std::size_t i = 0; i < n; ++i) {
     for (const auto& in : g.modules[i]->inputs()) {
       if (!in->connected()) continue;
       const Module& producer = in->source()->owner();
-      const std::size_t p = index_of(&producer);
-      if (p == n || p == i || !producer.direct_feedthrough()) continue;
-      consumers[p].push_back(i);
+      const auto it = index.find(&producer);
+      if (it == index.end() || it->second == i || !producer.direct_feedthrough()) continue;
+      consumers[it->second].push_back(i);
       ++pending[i];
     }
   }
+  // Ready modules by configuration index, smallest first.
+  std::priority_queue<std::size_t, std::vector<std::size_t>, std::greater<>> ready;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (pending[i] == 0) ready.push(i);
+  }
   std::vector<Module*> ordered;
+  ordered.reserve(n);
   std::vector<bool> done(n, false);
-  while (ordered.size() < n) {
-    std::size_t next = n;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!done[i] && pending[i] == 0) {
-        next = i;
-        break;
-      }
-    }
-    if (next == n) {
-      std::string names;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!done[i]) names += (names.empty() ? "" : ", ") + g.modules[i]->name();
-      }
-      throw InputError("rate group '" + g.name + "': algebraic loop among " + names +
-                       " (every module in a feedback loop has direct feedthrough; put one in "
-                       "another rate group or use a plant without feedthrough)");
-    }
+  while (!ready.empty()) {
+    const std::size_t next = ready.top();
+    ready.pop();
     done[next] = true;
     ordered.push_back(g.modules[next]);
-    for (std::size_t c : consumers[next]) --pending[c];
+    for (std::size_t c : consumers[next]) {
+      if (--pending[c] == 0) ready.push(c);
+    }
+  }
+  if (ordered.size() < n) {
+    std::string names;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!done[i]) names += (names.empty() ? "" : ", ") + g.modules[i]->name();
+    }
+    throw InputError("rate group '" + g.name + "': algebraic loop among " + names +
+                     " (every module in a feedback loop has direct feedthrough; put one in "
+                     "another rate group or use a plant without feedthrough)");
   }
   g.modules = std::move(ordered);
 }
 
+namespace {
+/// Union-find over module indices (path halving, union by index: deterministic).
+struct DisjointSets {
+  explicit DisjointSets(std::size_t n) : parent(n) {
+    for (std::size_t i = 0; i < n; ++i) parent[i] = i;
+  }
+  std::size_t find(std::size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  }
+  void unite(std::size_t a, std::size_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+  std::vector<std::size_t> parent;
+};
+
+/// The unit a module belongs to: its name up to the first '.' (`uav7` for `uav7.fcs`).
+std::string_view unit_of(const Module& m) {
+  const std::string_view name = m.name();
+  return name.substr(0, name.find('.'));
+}
+}  // namespace
+
+void Scheduler::partition_group(RateGroup& g) {
+  const std::size_t n = g.modules.size();
+  std::unordered_map<const Module*, std::size_t> index;
+  index.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) index.emplace(g.modules[i], i);
+  DisjointSets sets(n);
+  std::unordered_map<std::string_view, std::size_t> first_of_unit;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [it, inserted] = first_of_unit.emplace(unit_of(*g.modules[i]), i);
+    if (!inserted) sets.unite(i, it->second);
+    for (const auto& in : g.modules[i]->inputs()) {
+      if (!in->connected()) continue;
+      const auto p = index.find(&in->source()->owner());
+      if (p != index.end()) sets.unite(i, p->second);  // a live read within the group
+    }
+  }
+  // Partitions in order of their first module; each keeps the group's data-flow order.
+  std::unordered_map<std::size_t, std::size_t> partition_of_root;
+  g.partitions.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t root = sets.find(i);
+    const auto [it, inserted] = partition_of_root.emplace(root, g.partitions.size());
+    if (inserted) g.partitions.emplace_back();
+    g.partitions[it->second].push_back(g.modules[i]);
+    partition_by_module_[g.modules[i]] = it->second;
+  }
+}
+
 void Scheduler::initialize(std::uint64_t seed, int worker_threads) {
   register_variables();
-  for (auto& g : groups_) order_group(*g);
+  for (auto& g : groups_) {
+    order_group(*g);
+    partition_group(*g);
+  }
   for (std::size_t i = 0; i < modules_.size(); ++i) {
     InitContext ctx;
     ctx.dt_s = static_cast<double>(module_group_[i]->period_ticks) /
@@ -242,8 +304,12 @@ void Scheduler::initialize(std::uint64_t seed, int worker_threads) {
     ctx.seed = stream_seed(seed, modules_[i]->name());
     ctx.registry = &registry_;
     const RateGroup* own = module_group_[i];
-    ctx.same_rate_group = [this, own](const void* owner) {
-      return owner != nullptr && group_of(*static_cast<const Module*>(owner)) == own;
+    // Read directly (live) only within one's own partition: anything else may be written
+    // by another worker in the same tick.
+    const std::size_t partition = partition_of(*modules_[i]);
+    ctx.same_rate_group = [this, own, partition](const void* owner) {
+      const auto* m = static_cast<const Module*>(owner);
+      return m != nullptr && group_of(*m) == own && partition_of(*m) == partition;
     };
     modules_[i]->initialize(ctx);
   }
@@ -251,19 +317,23 @@ void Scheduler::initialize(std::uint64_t seed, int worker_threads) {
     for (OutputBase* out : g->outputs) out->publish();
   }
   due_.reserve(groups_.size());
-  if (worker_threads > 1 && groups_.size() > 1) {
+  std::size_t items = 0;
+  for (const auto& g : groups_) items += g->partitions.size();
+  work_.reserve(items);
+  if (worker_threads > 1 && items > 1) {
     pool_ = std::make_unique<WorkerPool>(worker_threads - 1,
-                                         [this](RateGroup& g) { run_group(g); });
+                                         [this](const WorkItem& item) { run_item(item); });
   }
+  registry_.begin_run();  // from here on, writes follow each parameter's ParameterUpdate
   initialized_ = true;
 }
 
-void Scheduler::run_group(RateGroup& g) {
+void Scheduler::run_item(const WorkItem& item) {
   StepContext ctx;
   ctx.tick = tick_;
   ctx.time_s = time_s();
-  ctx.dt_s = static_cast<double>(g.period_ticks) / static_cast<double>(base_rate_hz_);
-  for (Module* m : g.modules) m->step(ctx);
+  ctx.dt_s = static_cast<double>(item.group->period_ticks) / static_cast<double>(base_rate_hz_);
+  for (Module* m : *item.modules) m->step(ctx);
 }
 
 void Scheduler::step() {
@@ -275,10 +345,14 @@ void Scheduler::step() {
       due_.push_back(g.get());
     }
   }
-  if (pool_ && due_.size() > 1) {
-    pool_->run(due_);
+  work_.clear();
+  for (RateGroup* g : due_) {
+    for (const auto& partition : g->partitions) work_.push_back({g, &partition});
+  }
+  if (pool_ && work_.size() > 1) {
+    pool_->run(work_);
   } else {
-    for (RateGroup* g : due_) run_group(*g);
+    for (const WorkItem& item : work_) run_item(item);
   }
   for (RateGroup* g : due_) {
     for (OutputBase* out : g->outputs) out->publish();

@@ -3,10 +3,16 @@
 ///
 /// The base rate (e.g. 1000 Hz) defines one tick; every rate group runs every
 /// `period_ticks` ticks (a whole number, checked when the group is added), at an optional
-/// offset. Within a tick, the due groups run (in parallel when there are workers), each
-/// running its modules in data-flow order (producers before consumers, configuration
-/// order otherwise; modules without direct feedthrough, such as plants, do not constrain
-/// their consumers); then the outputs of the groups that ran are published. Simulated time is tick / base_rate: never accumulated.
+/// offset. Within a tick, the due groups run, each running its modules in data-flow order
+/// (producers before consumers, configuration order otherwise; modules without direct
+/// feedthrough, such as plants, do not constrain their consumers); then the outputs of the
+/// groups that ran are published. Simulated time is tick / base_rate: never accumulated.
+///
+/// Parallelism: every due group is split into partitions that share no live value (a
+/// vehicle's modules form one; see RateGroup::partitions), and the worker pool runs the
+/// partitions of all due groups, thousands of vehicles spread over the workers. A module
+/// reads only its own partition live and everything else as published at the end of the
+/// previous tick, so results do not depend on the number of workers.
 ///
 /// The scheduler is stepped from outside (`step()`): a run loop, a test, Python or a
 /// lockstep peer owns time; pausing is simply not stepping.
@@ -16,6 +22,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "canyon/runtime/module.hpp"
@@ -30,12 +37,23 @@ struct RateGroup {
   double rate_hz = 0.0;
   std::int64_t period_ticks = 1;
   std::int64_t offset_ticks = 0;
-  std::vector<Module*> modules;
+  std::vector<Module*> modules;      ///< in data-flow order after initialise
   std::vector<OutputBase*> outputs;  ///< outputs of its modules, published after it runs
+  /// The group split into independent partitions (set at initialise): modules that read
+  /// each other's live values within the group, or belong to one unit (a vehicle: the
+  /// name before the first '.', `uav7` for `uav7.fcs`), share a partition; partitions share
+  /// nothing live, so the workers may run them in any order with the same result.
+  std::vector<std::vector<Module*>> partitions;
 };
 
 class Scheduler {
  public:
+  /// One partition of one due group: the unit of work the workers share.
+  struct WorkItem {
+    RateGroup* group = nullptr;
+    const std::vector<Module*>* modules = nullptr;
+  };
+
   explicit Scheduler(std::int64_t base_rate_hz);
   ~Scheduler();
   Scheduler(const Scheduler&) = delete;
@@ -79,8 +97,10 @@ class Scheduler {
   const RateGroup* group_of(const Module& m) const;
 
  private:
-  void run_group(RateGroup& g);
+  void run_item(const WorkItem& item);
   void order_group(RateGroup& g);
+  void partition_group(RateGroup& g);
+  std::size_t partition_of(const Module& m) const;
   std::int64_t base_rate_hz_;
   std::int64_t tick_ = 0;
   bool initialized_ = false;
@@ -89,6 +109,10 @@ class Scheduler {
   std::vector<std::unique_ptr<Module>> modules_;
   std::vector<RateGroup*> module_group_;  ///< parallel to modules_
   std::vector<RateGroup*> due_;           ///< scratch, reserved at initialise
+  std::vector<WorkItem> work_;            ///< scratch: the due partitions of a tick
+  std::unordered_map<std::string_view, Module*> by_name_;     ///< keys view Module::name()
+  std::unordered_map<const Module*, RateGroup*> group_by_module_;
+  std::unordered_map<const Module*, std::size_t> partition_by_module_;  ///< set at initialise
   Registry registry_;
   std::unique_ptr<WorkerPool> pool_;
   std::vector<TickHook> tick_hooks_;

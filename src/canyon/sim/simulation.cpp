@@ -1,14 +1,21 @@
 #include "canyon/sim/simulation.hpp"
 
 #include <cmath>
+#include <limits>
+#include <map>
 #include <fstream>
 #include <thread>
+#include <typeindex>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "canyon/core/error.hpp"
+#include "canyon/models/vehicle/vehicle_catalog.hpp"
 #include "canyon/models/world/world.hpp"
+#include "canyon/core/units.hpp"
+#include "canyon/models/earth/wgs84.hpp"
+#include "canyon/messages/vehicle_messages.hpp"
 #include "canyon/sim/world_config.hpp"
 
 namespace canyon::sim {
@@ -19,9 +26,73 @@ namespace fs = std::filesystem;
 
 // Top-level keys of a scenario; a `--set` whose first component is one of these edits the
 // configuration tree instead of a runtime variable.
-const std::vector<std::string> kTopLevelKeys = {"scenario",    "plugins", "rate_groups",
-                                                "modules",     "connections", "set",
-                                                "logs",        "include"};
+const std::vector<std::string> kTopLevelKeys = {
+    "scenario", "plugins",  "rate_groups", "modules", "connections", "set",   "logs",
+    "include",  "world",    "templates",   "vehicles", "fleets",     "sites", "separation",
+    "tracks",   "vehicle_logs"};
+
+/// Import warnings listed in summary.json (all of them: `canyon world FILE --warnings`).
+constexpr std::size_t kMaxListedWarnings = 20;
+/// Fleet-wide statistics of each per-vehicle metric (over the vehicles that report it).
+struct FleetAggregate {
+  struct Stat {
+    std::size_t count = 0;
+    double sum = 0.0;
+    double min = std::numeric_limits<double>::infinity();
+    double max = -std::numeric_limits<double>::infinity();
+  };
+  std::map<std::string, Stat> stats;  // ordered: the summary is deterministic
+
+  void add(const std::string& key, double value) {
+    Stat& s = stats[key];
+    ++s.count;
+    s.sum += value;
+    s.min = std::min(s.min, value);
+    s.max = std::max(s.max, value);
+  }
+
+  nlohmann::ordered_json to_json(std::size_t vehicles, const Simulation::MissionSummary& missions) const {
+    nlohmann::ordered_json j;
+    j["vehicles"] = vehicles;
+    if (missions.missions > 0) {
+      j["missions"] = missions.missions;
+      j["missions_complete"] = missions.complete;
+      j["mission_success_rate"] = static_cast<double>(missions.complete) / static_cast<double>(missions.missions);
+    }
+    if (const auto it = stats.find("crashed"); it != stats.end()) j["crashed"] = it->second.sum;
+    auto& metrics = j["metrics"];
+    metrics = nlohmann::ordered_json::object();
+    for (const auto& [key, s] : stats) {
+      metrics[key] = {{"vehicles", s.count}, {"mean", s.sum / static_cast<double>(s.count)},
+                      {"min", s.min}, {"max", s.max}, {"sum", s.sum}};
+    }
+    return j;
+  }
+};
+
+/// Reasons for incomplete missions listed in summary.json (the count is always there).
+constexpr std::size_t kMaxListedReasons = 50;
+/// Worker threads a run may ask for (a pool larger than this is a typo, not a machine).
+constexpr int kMaxWorkers = 256;
+
+/// A latitude/longitude position `{latitude_deg, longitude_deg, altitude_msl_m |
+/// altitude_agl_m}` in local ENU; without an altitude, `height_m` above the ground.
+Eigen::Vector3d geodetic_to_enu_position(const config::Node& node, const models::Geodetic& origin,
+                                         const std::function<double(double, double)>& ground_at,
+                                         double height_m) {
+  config::MapReader r(node);
+  models::Geodetic g;
+  g.lat_rad = units::deg_to_rad(r.required<double>("latitude_deg", {.min = -90.0, .max = 90.0}));
+  g.lon_rad = units::deg_to_rad(r.required<double>("longitude_deg", {.min = -180.0, .max = 360.0}));
+  const auto msl = r.maybe<double>("altitude_msl_m", {.min = -1000.0, .max = 80000.0});
+  const auto agl = r.maybe<double>("altitude_agl_m", {.min = -1000.0, .max = 80000.0});
+  if (msl && agl) throw InputError(r.location(), "give altitude_msl_m or altitude_agl_m, not both");
+  g.alt_m = msl.value_or(origin.alt_m);
+  r.finish();
+  Eigen::Vector3d p = models::LocalTangentFrame(origin).enu_from_geodetic(g);
+  if (!msl) p.z() = ground_at(p.x(), p.y()) + agl.value_or(0.0) + height_m;
+  return p;
+}
 
 // The entries of an optional map section; an empty section (`logs:` with nothing under
 // it) is an empty map.
@@ -110,8 +181,39 @@ void Simulation::build(config::Node root, const fs::path& base_dir, const RunOpt
     }
   }
   root_ = std::move(root);
+  // Sections the vehicle expansion writes into exist before any reader points into the
+  // tree, so adding them later cannot move the nodes readers hold.
+  for (const char* key : {"modules", "connections", "set", "logs"}) {
+    if (root_.find(key) == nullptr) root_.set(key, config::Node::map(SourceLocation{"<scenario>", 0, 0, key}));
+  }
   config::MapReader top(root_);
+  for (const auto& key : vehicle_section_keys()) top.allow(key);
+  top.allow("modules");  // read module by module in build_modules
+  fleet_config_ = read_fleet_monitor_config(top.has("separation") ? &top.node("separation") : nullptr,
+                                            top.has("tracks") ? &top.node("tracks") : nullptr);
+  read_scenario_section(top, options);
+  const std::vector<fs::path> search = default_search_paths();
+  load_plugins(top, base_dir, search, factory);
+  // Every vehicle file parsed once, shared by plants and flight software (vehicle_catalog.hpp).
+  resources_.put<models::VehicleCatalog>(models::kVehicleCatalogResource, std::make_shared<models::VehicleCatalog>());
+  // The world comes before the modules: sensors, contact and wind read it as the shared
+  // resource "world" (docs/scenarios.md, "World"); vehicle positions may be geodetic.
+  if (top.has("world")) {
+    auto world = top.map("world");
+    build_world_section(world, base_dir, search);
+  }
+  vehicles_ = expand_vehicles(root_, seed_, position_decoder());
+  build_rate_groups(top);
+  build_modules(base_dir, search, factory);
+  build_connections(top);
+  scheduler_->register_variables();
+  apply_sets(top, variable_sets);
+  auto logs = top.map("logs");
+  build_logs(logs);
+  top.finish();
+}
 
+void Simulation::read_scenario_section(config::MapReader& top, const RunOptions& options) {
   auto scenario = top.map("scenario");
   name_ = scenario.required<std::string>("name");
   const auto file_duration = scenario.maybe<double>("duration_s", {.min = 0.0, .min_exclusive = true});
@@ -126,72 +228,99 @@ void Simulation::build(config::Node root, const fs::path& base_dir, const RunOpt
       static_cast<std::uint64_t>(scenario.optional<int>("seed", 1, {.min = 0})));
   const int base_rate = scenario.optional<int>("base_rate_hz", 1000, {.min = 1, .max = 1000000});
   workers_ = options.workers.value_or(scenario.optional<int>("workers", 1, {.min = 1, .max = 256}));
+  if (workers_ < 1 || workers_ > kMaxWorkers) {
+    throw InputError(SourceLocation{"--workers"}, fmt::format("workers must be 1 to {}, got {}", kMaxWorkers, workers_));
+  }
   scenario.optional<std::string>("description", "");
   realtime_ = options.realtime;
   realtime_factor_ = options.realtime_factor;
   write_outputs_ = options.write_outputs;
   out_dir_ = options.out_dir.value_or(fs::path("out") / name_);
-
   scheduler_ = std::make_unique<runtime::Scheduler>(base_rate);
   end_tick_ = scheduler_->ticks_for(duration_s_);
+}
 
-  const std::vector<fs::path> search = default_search_paths();
-  if (top.has("plugins")) {
-    for (const auto& item : top.sequence("plugins")) {
-      const std::string path = config::decode<std::string>(item);
-      runtime::ModuleSpec locator{"", top, base_dir, search};
-      // Plugins are also looked up beside the canyon binary's libraries (build/lib).
-      locator.search_paths.push_back(fs::path(CANYON_BINARY_LIB_DIR));
-      fs::path resolved;
-      try {
-        resolved = locator.resolve(path, item.location());
-      } catch (const InputError&) {
-        throw InputError(item.location(), "plugin '" + path + "': file not found");
-      }
-      try {
-        runtime::load_plugin(resolved.string(), factory);
-      } catch (const InputError& e) {
-        throw InputError(item.location(), e.what());
-      }
+void Simulation::load_plugins(config::MapReader& top, const fs::path& base_dir, const std::vector<fs::path>& search,
+                              runtime::ModuleFactory& factory) {
+  if (!top.has("plugins")) return;
+  for (const auto& item : top.sequence("plugins")) {
+    const std::string path = config::decode<std::string>(item);
+    runtime::ModuleSpec locator{"", top, base_dir, search};
+    // Plugins are also looked up beside the canyon binary's libraries (build/lib).
+    locator.search_paths.push_back(fs::path(CANYON_BINARY_LIB_DIR));
+    fs::path resolved;
+    try {
+      resolved = locator.resolve(path, item.location());
+    } catch (const InputError&) {
+      throw InputError(item.location(), "plugin '" + path + "': file not found");
+    }
+    try {
+      runtime::load_plugin(resolved.string(), factory);
+    } catch (const InputError& e) {
+      throw InputError(item.location(), e.what());
     }
   }
+}
 
-  // The world comes before the modules: sensors, contact and wind read it as the shared
-  // resource "world" (docs/scenarios.md, "World").
-  if (top.has("world")) {
-    auto world = top.map("world");
-    runtime::ModuleSpec locator{"", world, base_dir, search};
-    WorldLoadResult loaded = build_world(world, locator);
-    world_info_ = WorldInfo{loaded.source, loaded.world->count(models::world::ObjectKind::kBuilding),
-                            loaded.world->objects().size(), loaded.report.warnings.size(), loaded.load_time_s};
-    // The first import warnings go to the summary; `canyon world FILE --warnings` lists all.
-    constexpr std::size_t kMaxListedWarnings = 20;
-    const auto& warnings = loaded.report.warnings;
-    for (std::size_t i = 0; i < warnings.size() && i < kMaxListedWarnings; ++i) {
-      events_.push_back({0.0, "world: " + warnings[i].file + ": " + warnings[i].feature_id + ": " + warnings[i].message});
-    }
-    if (warnings.size() > kMaxListedWarnings) {
-      events_.push_back({0.0, fmt::format("world: {} more import warnings (canyon world {} --warnings lists them)",
-                                          warnings.size() - kMaxListedWarnings, loaded.source)});
-    }
-    resources_.put<models::world::World>("world", loaded.world);
-    if (loaded.traffic) {
-      // Actors move in a serial tick hook, never while a module queries the world. Their
-      // poses are a function of time alone, so the update rate changes nothing but how
-      // finely sensors see them move.
-      resources_.put<models::world::Traffic>("traffic", loaded.traffic);
-      const std::int64_t period = std::max<std::int64_t>(1, scheduler_->ticks_for(loaded.traffic_period_s));
-      auto poses = std::make_shared<std::vector<models::world::ActorPose>>();
-      poses->reserve(loaded.traffic->size());
-      scheduler_->add_tick_hook([world = loaded.world, traffic = loaded.traffic, poses, period](
-                                    std::int64_t tick, double time_s) {
-        if (tick % period != 0) return;
-        traffic->poses_at(time_s, *poses);
-        world->update_actors(*poses);
-      });
-    }
+void Simulation::build_world_section(config::MapReader& world, const fs::path& base_dir,
+                                     const std::vector<fs::path>& search) {
+  runtime::ModuleSpec locator{"", world, base_dir, search};
+  WorldLoadResult loaded = build_world(world, locator);
+  world_info_ = WorldInfo{loaded.source, loaded.world->count(models::world::ObjectKind::kBuilding),
+                          loaded.world->objects().size(), loaded.report.warnings.size(), loaded.load_time_s};
+  // The first import warnings go to the summary; `canyon world FILE --warnings` lists all.
+  const auto& warnings = loaded.report.warnings;
+  for (std::size_t i = 0; i < warnings.size() && i < kMaxListedWarnings; ++i) {
+    world_warnings_.push_back(warnings[i].file + ": " + warnings[i].feature_id + ": " + warnings[i].message);
   }
+  // One place for the geodetic origin: the world's (its `origin:` or the city file's
+  // centre). The plant, the estimator and geodetic positions read it from here.
+  resources_.put<models::Geodetic>("origin", std::make_shared<models::Geodetic>(loaded.world->origin()));
+  resources_.put<models::world::World>("world", loaded.world);
+  if (loaded.traffic) {
+    // Actors move in a serial tick hook, never while a module queries the world. Their
+    // poses are a function of time alone, so the update rate changes nothing but how
+    // finely sensors see them move.
+    resources_.put<models::world::Traffic>("traffic", loaded.traffic);
+    const std::int64_t period = std::max<std::int64_t>(1, scheduler_->ticks_for(loaded.traffic_period_s));
+    auto poses = std::make_shared<std::vector<models::world::ActorPose>>();
+    poses->reserve(loaded.traffic->size());
+    scheduler_->add_tick_hook([world = loaded.world, traffic = loaded.traffic, poses, period](
+                                  std::int64_t tick, double time_s) {
+      if (tick % period != 0) return;
+      traffic->poses_at(time_s, *poses);
+      world->update_actors(*poses);
+    });
+  }
+}
 
+PositionDecoder Simulation::position_decoder() const {
+  const auto* world = resources_.find<models::world::World>("world");
+  const auto* origin = resources_.find<models::Geodetic>("origin");
+  return [world, origin](const config::Node& node, double height_m) -> Eigen::Vector3d {
+    auto ground_at = [world](double x, double y) {
+      if (world == nullptr) return 0.0;
+      return world->terrain().height_at(x, y).value_or(0.0);
+    };
+    if (node.is_sequence()) {
+      const auto& items = node.items();
+      if (items.size() == 2) {
+        const double x = config::decode<double>(items[0]);
+        const double y = config::decode<double>(items[1]);
+        return {x, y, ground_at(x, y) + height_m};
+      }
+      // A ground point given with its height (a roof, a platform).
+      const Eigen::Vector3d p = config::decode<Eigen::Vector3d>(node);
+      return {p.x(), p.y(), p.z() + height_m};
+    }
+    if (origin == nullptr) {
+      throw InputError(node.location(), "a latitude/longitude position needs the scenario's origin (world: origin:)");
+    }
+    return geodetic_to_enu_position(node, *origin, ground_at, height_m);
+  };
+}
+
+void Simulation::build_rate_groups(config::MapReader& top) {
   auto groups = top.map("rate_groups");
   for (const auto& [group_name, group_node] : entries_of(root_.find("rate_groups"))) {
     auto g = groups.map(group_name);
@@ -203,10 +332,14 @@ void Simulation::build(config::Node root, const fs::path& base_dir, const RunOpt
       throw InputError(group_node.location(), e.what());
     }
   }
+}
 
-  auto modules = top.map("modules");
+void Simulation::build_modules(const fs::path& base_dir, const std::vector<fs::path>& search,
+                               runtime::ModuleFactory& factory) {
+  // One reader per module (not one over the whole section): a fleet has tens of thousands.
   for (const auto& [module_name, module_node] : entries_of(root_.find("modules"))) {
-    auto m = modules.map(module_name);
+    if (!module_node.is_map()) throw InputError(module_node.location(), "module '" + module_name + "': expected a map");
+    config::MapReader m(module_node);
     const std::string type = m.required<std::string>("type");
     const std::string group = m.required<std::string>("rate_group");
     const runtime::ModuleTypeInfo* info = factory.find(type);
@@ -219,7 +352,9 @@ void Simulation::build(config::Node root, const fs::path& base_dir, const RunOpt
     auto params = m.optional_map("params");
     runtime::ModuleSpec spec{module_name, params, base_dir, search};
     spec.resources = &resources_;
-    spec.out_dir = out_dir_;
+    spec.vehicle = vehicles_.vehicle_of(module_name);
+    // A vehicle's files (scans, images) go with its logs, under <out>/<vehicle>/.
+    spec.out_dir = spec.vehicle != nullptr ? out_dir_ / spec.vehicle->name : out_dir_;
     std::unique_ptr<runtime::Module> module;
     try {
       module = info->create(spec);
@@ -232,39 +367,40 @@ void Simulation::build(config::Node root, const fs::path& base_dir, const RunOpt
     } catch (const InputError& e) {
       throw InputError(module_node.location(), e.what());
     }
+    m.finish();
   }
+}
 
+void Simulation::build_connections(config::MapReader& top) {
   // connections: a map from each input to the output that feeds it. Keyed by the input
   // (an input has exactly one source), so fragments merge and a scenario can rewire one.
-  if (top.has("connections")) {
-    const config::Node& conns = top.node("connections");
-    if (!conns.is_map() && !conns.is_null()) {
-      throw InputError(conns.location(), "expected a map 'module.input: module.output'");
-    }
-    for (const auto& [input, source] : entries_of(&conns)) {
-      const std::string output = config::decode<std::string>(source);
-      try {
-        scheduler_->connect(output, input);
-      } catch (const InputError& e) {
-        throw InputError(source.location(), e.what());
-      }
+  const config::Node& conns = top.node("connections");
+  if (!conns.is_map() && !conns.is_null()) {
+    throw InputError(conns.location(), "expected a map 'module.input: module.output'");
+  }
+  for (const auto& [input, source] : entries_of(&conns)) {
+    const std::string output = config::decode<std::string>(source);
+    try {
+      scheduler_->connect(output, input);
+    } catch (const InputError& e) {
+      throw InputError(source.location(), e.what());
     }
   }
+}
 
-  scheduler_->register_variables();
-  if (top.has("set")) {
-    config::MapReader sets = top.map("set");
-    for (const auto& [path, value] : entries_of(root_.find("set"))) {
-      sets.allow(path);
-      if (!value.is_scalar()) throw InputError(value.location(), "expected a number or true/false");
-      const double v = value.text() == "true"    ? 1.0
-                       : value.text() == "false" ? 0.0
-                                                 : config::decode<double>(value);
-      try {
-        scheduler_->registry().write(path, v);
-      } catch (const InputError& e) {
-        throw InputError(value.location(), e.what());
-      }
+void Simulation::apply_sets(config::MapReader& top,
+                            const std::vector<std::pair<std::string, SourceLocation>>& variable_sets) {
+  const config::Node& sets = top.node("set");
+  if (!sets.is_map() && !sets.is_null()) throw InputError(sets.location(), "set: expected a map 'path: value'");
+  for (const auto& [path, value] : entries_of(&sets)) {
+    if (!value.is_scalar()) throw InputError(value.location(), "expected a number or true/false");
+    const double v = value.text() == "true"    ? 1.0
+                     : value.text() == "false" ? 0.0
+                                               : config::decode<double>(value);
+    try {
+      scheduler_->registry().write(path, v);
+    } catch (const InputError& e) {
+      throw InputError(value.location(), e.what());
     }
   }
   for (const auto& [assignment, where] : variable_sets) {
@@ -276,12 +412,6 @@ void Simulation::build(config::Node root, const fs::path& base_dir, const RunOpt
       throw InputError(where, e.what());
     }
   }
-
-  if (top.has("logs")) {
-    auto logs = top.map("logs");
-    build_logs(logs);
-  }
-  top.finish();
 }
 
 void Simulation::build_logs(config::MapReader& logs) {
@@ -336,8 +466,24 @@ void Simulation::build_logs(config::MapReader& logs) {
   }
 }
 
+void Simulation::start_fleet_monitor() {
+  std::vector<const msg::VehicleTruth*> truths;
+  std::vector<std::string> names;
+  for (const auto& v : vehicles_.vehicles) {
+    const runtime::Module* plant = scheduler_->find_module(v->name);
+    const runtime::OutputBase* out = plant != nullptr ? plant->find_output("truth") : nullptr;
+    if (out == nullptr || out->type() != std::type_index(typeid(msg::VehicleTruth))) continue;
+    truths.push_back(static_cast<const msg::VehicleTruth*>(out->published_ptr()));
+    names.push_back(v->name);
+  }
+  fleet_ = std::make_unique<FleetMonitor>(fleet_config_, std::move(truths), std::move(names), scheduler_->base_rate_hz(),
+                                          write_outputs_ ? out_dir_ / "fleet_tracks.csv" : fs::path());
+  scheduler_->add_tick_hook([fleet = fleet_.get()](std::int64_t tick, double time_s) { fleet->on_tick(tick, time_s); });
+}
+
 void Simulation::initialize() {
   scheduler_->initialize(seed_, workers_);
+  start_fleet_monitor();
   // Written with the logs, not while building: a build that fails leaves no files.
   if (write_outputs_) {
     if (const auto* world = resources_.find<models::world::World>("world")) write_footprints(*world);
@@ -371,6 +517,11 @@ void Simulation::write_footprints(const models::world::World& world) const {
 }
 
 void Simulation::collect_events() {
+  if (fleet_) {
+    event_scratch_.clear();
+    fleet_->drain_events(event_scratch_);
+    for (auto& text : event_scratch_) events_.push_back({scheduler_->time_s(), "separation: " + text});
+  }
   for (const auto& m : scheduler_->modules()) {
     event_scratch_.clear();
     m->drain_events(event_scratch_);
@@ -421,6 +572,7 @@ void Simulation::finish(RunStatus status, const std::string& diagnostic) {
   wall_time_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
   status_ = status;
   if (!write_outputs_) return;
+  if (fleet_) fleet_->finish(status == RunStatus::kCompleted);
   for (auto& logger : loggers_) {
     // A completed run renames its logs; a failed one keeps what it wrote as *.partial.
     if (status == RunStatus::kCompleted) {
@@ -437,6 +589,17 @@ void Simulation::write_summary(RunStatus status, const std::string& diagnostic) 
   j["scenario"] = name_;
   j["status"] = status == RunStatus::kCompleted ? "completed" : "failed";
   if (!diagnostic.empty()) j["diagnostic"] = diagnostic;
+  // A run that reached its end time has not necessarily flown its missions.
+  const MissionSummary missions = mission_summary();
+  if (missions.missions > 0) {
+    j["mission_complete"] = missions.complete == missions.missions;
+    j["missions"] = {{"total", missions.missions}, {"complete", missions.complete}};
+    if (!missions.incomplete.empty()) {
+      nlohmann::ordered_json reasons = nlohmann::ordered_json::array();
+      for (std::size_t i = 0; i < missions.incomplete.size() && i < kMaxListedReasons; ++i) reasons.push_back(missions.incomplete[i]);
+      j["mission_incomplete_reason"] = reasons;
+    }
+  }
   j["seed"] = seed_;
   j["duration_s"] = scheduler_->time_s();
   if (stopped_by_) j["ended_by"] = *stopped_by_;
@@ -445,6 +608,7 @@ void Simulation::write_summary(RunStatus status, const std::string& diagnostic) 
                   {"buildings", world_info_->buildings},
                   {"objects", world_info_->objects},
                   {"import_warnings", world_info_->warnings},
+                  {"first_import_warnings", world_warnings_},
                   {"load_time_s", world_info_->load_time_s}};
   }
   j["requested_duration_s"] = duration_s_;
@@ -466,6 +630,7 @@ void Simulation::write_summary(RunStatus status, const std::string& diagnostic) 
     m->report_metrics(figures);
     for (const auto& [key, value] : figures) metrics[m->name() + "." + key] = value;
   }
+  write_vehicle_summaries(j);
   auto& events = j["events"];
   events = nlohmann::ordered_json::array();
   for (const auto& e : events_) events.push_back({{"time_s", e.time_s}, {"event", e.text}});
@@ -477,6 +642,68 @@ void Simulation::write_summary(RunStatus status, const std::string& diagnostic) 
   fs::create_directories(out_dir_);
   std::ofstream out(out_dir_ / "summary.json");
   out << j.dump(2) << '\n';
+}
+
+}  // namespace canyon::sim
+
+namespace canyon::sim {
+
+Simulation::MissionSummary Simulation::mission_summary() const {
+  MissionSummary out;
+  for (const auto& m : scheduler_->modules()) {
+    const auto outcome = m->mission_outcome();
+    if (!outcome) continue;
+    ++out.missions;
+    if (outcome->complete) {
+      ++out.complete;
+    } else {
+      out.incomplete.push_back(m->name() + ": " + outcome->detail +
+                               (stopped_by_ ? " (run ended by " + *stopped_by_ + ")" : " (end time reached)"));
+    }
+  }
+  return out;
+}
+
+void Simulation::write_vehicle_summaries(nlohmann::ordered_json& j) const {
+  if (vehicles_.vehicles.empty()) return;
+  // Per vehicle: its template, fleet, mission outcome and module metrics (without the
+  // vehicle prefix); then the fleet's aggregates.
+  nlohmann::ordered_json per_vehicle = nlohmann::ordered_json::object();
+  for (std::size_t i = 0; i < vehicles_.vehicles.size(); ++i) {
+    nlohmann::ordered_json v;
+    v["template"] = vehicles_.template_of[i];
+    if (!vehicles_.fleet_of[i].empty()) v["fleet"] = vehicles_.fleet_of[i];
+    const auto& p = vehicles_.vehicles[i]->start_position_enu_m;
+    v["start_position_enu_m"] = {p.x(), p.y(), p.z()};
+    v["metrics"] = nlohmann::ordered_json::object();
+    per_vehicle[vehicles_.vehicles[i]->name] = std::move(v);
+  }
+  FleetAggregate fleet;
+  std::vector<std::pair<std::string, double>> figures;
+  for (const auto& m : scheduler_->modules()) {
+    const runtime::VehicleContext* vehicle = vehicles_.vehicle_of(m->name());
+    if (vehicle == nullptr) continue;
+    auto& v = per_vehicle[vehicle->name];
+    const std::string local = m->name() == vehicle->name ? "" : m->name().substr(vehicle->name.size() + 1) + ".";
+    figures.clear();
+    m->report_metrics(figures);
+    for (const auto& [key, value] : figures) {
+      v["metrics"][local + key] = value;
+      fleet.add(local + key, value);
+    }
+    if (const auto outcome = m->mission_outcome()) {
+      v["mission_complete"] = outcome->complete;
+      if (!outcome->complete) v["mission_incomplete_reason"] = outcome->detail;
+    }
+  }
+  if (fleet_) {
+    for (std::size_t i = 0; i < vehicles_.vehicles.size(); ++i) {
+      if (const auto d = fleet_->vehicle_min_separation_m(i)) per_vehicle[vehicles_.vehicles[i]->name]["min_separation_m"] = *d;
+    }
+    if (fleet_->separation() != nullptr) j["separation"] = fleet_->separation_summary();
+  }
+  j["vehicles"] = std::move(per_vehicle);
+  j["fleet"] = fleet.to_json(vehicles_.vehicles.size(), mission_summary());
 }
 
 }  // namespace canyon::sim

@@ -15,11 +15,15 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "canyon/config/config_tree.hpp"
 #include "canyon/io/csv_logger.hpp"
 #include "canyon/runtime/module_factory.hpp"
 #include "canyon/runtime/resources.hpp"
 #include "canyon/runtime/scheduler.hpp"
+#include "canyon/sim/fleet_monitor.hpp"
+#include "canyon/sim/vehicles.hpp"
 
 namespace canyon::models::world {
 class World;
@@ -76,6 +80,14 @@ class Simulation {
   /// Shared resources ("world" when the scenario has a `world:` section).
   runtime::Resources& resources() { return resources_; }
   RunStatus status() const { return status_; }
+  /// Missions flown (modules reporting a mission outcome: the FMSs) and how they ended.
+  struct MissionSummary {
+    std::size_t missions = 0, complete = 0;
+    std::vector<std::string> incomplete;  ///< "uav3.fms: mission 'x' was in state 'y' ..."
+  };
+  MissionSummary mission_summary() const;
+  /// The scenario's vehicles (templates instantiated by `vehicles:` and `fleets:`).
+  const VehicleSet& vehicles() const { return vehicles_; }
   /// "module: reason" when a module ended the run before its duration (Module::request_stop).
   const std::optional<std::string>& ended_by() const { return stopped_by_; }
 
@@ -83,11 +95,24 @@ class Simulation {
   Simulation() = default;
   void build(config::Node root, const std::filesystem::path& base_dir, const RunOptions& options,
              runtime::ModuleFactory& factory);
+  void read_scenario_section(config::MapReader& top, const RunOptions& options);
+  void load_plugins(config::MapReader& top, const std::filesystem::path& base_dir,
+                    const std::vector<std::filesystem::path>& search, runtime::ModuleFactory& factory);
+  void build_world_section(config::MapReader& world, const std::filesystem::path& base_dir,
+                           const std::vector<std::filesystem::path>& search);
+  PositionDecoder position_decoder() const;
+  void build_rate_groups(config::MapReader& top);
+  void build_modules(const std::filesystem::path& base_dir, const std::vector<std::filesystem::path>& search,
+                     runtime::ModuleFactory& factory);
+  void build_connections(config::MapReader& top);
+  void apply_sets(config::MapReader& top, const std::vector<std::pair<std::string, SourceLocation>>& variable_sets);
   void build_logs(config::MapReader& logs);
   void initialize();
   void collect_events();
   void write_footprints(const models::world::World& world) const;
   void write_summary(RunStatus status, const std::string& diagnostic) const;
+  void write_vehicle_summaries(nlohmann::ordered_json& j) const;
+  void start_fleet_monitor();
 
   config::Node root_ = config::Node::null({});
   std::string name_;
@@ -101,6 +126,9 @@ class Simulation {
   bool initialized_ = false;
   std::filesystem::path out_dir_;
   runtime::Resources resources_;  ///< before the scheduler: modules may keep pointers into it
+  VehicleSet vehicles_;           ///< before the scheduler: modules keep their VehicleContext
+  FleetMonitorConfig fleet_config_;
+  std::unique_ptr<FleetMonitor> fleet_;  ///< tracks and separation, from initialise
   std::unique_ptr<runtime::Scheduler> scheduler_;
   std::vector<std::unique_ptr<io::CsvLogger>> loggers_;
   std::vector<SimEvent> events_;
@@ -112,6 +140,7 @@ class Simulation {
     std::size_t buildings = 0, objects = 0, warnings = 0;
     double load_time_s = 0.0;
   };
+  std::vector<std::string> world_warnings_;  ///< the first kMaxListedWarnings
   std::optional<WorldInfo> world_info_;
   std::chrono::steady_clock::time_point wall_start_;
   double wall_time_s_ = 0.0;

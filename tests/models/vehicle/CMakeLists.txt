@@ -10,6 +10,8 @@ canyon_add_test(vehicle_test
     propulsion_coupling_test.cpp
     aero_coupling_test.cpp
     no_allocation_test.cpp
+    vehicle_catalog_test.cpp
+    payload_test.cpp
     $<TARGET_OBJECTS:canyon_heap_counter>
   LIBS canyon_models_vehicle canyon_sim
 )

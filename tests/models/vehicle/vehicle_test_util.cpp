@@ -44,15 +44,16 @@ config::Node parse_plant_params(std::string_view yaml) {
 }
 }  // namespace
 
-PlantFixture::PlantFixture(std::string_view params_yaml, double dt)
+PlantFixture::PlantFixture(std::string_view params_yaml, double dt, runtime::Resources* resources, bool initialize)
     : node(parse_plant_params(params_yaml)), dt_s(dt) {
   const std::filesystem::path root(CANYON_SOURCE_DIR);
   params = std::make_unique<config::MapReader>(node);
   runtime::ModuleSpec spec{"uav1", *params, root, {root}};
+  spec.resources = resources;
   plant = std::make_unique<MulticopterPlant>(spec);
   params->finish();
   plant->find_input("actuators")->bind(source.commands, true);
-  plant->initialize({dt_s, 1});
+  if (initialize) plant->initialize({dt_s, 1});
 }
 
 void PlantFixture::step() {

@@ -72,9 +72,11 @@ class CommandSource final : public runtime::Module {
 
 /// A MulticopterPlant built from an inline `params:` map (as a scenario would give it),
 /// its actuators wired to `source`, initialised at `dt_s`. Paths resolve against the
-/// repository root.
+/// repository root. `resources` (e.g. a VehicleCatalog) as a simulation would pass them;
+/// `initialize: false` leaves initialisation (and --set-style writes before it) to the test.
 struct PlantFixture {
-  PlantFixture(std::string_view params_yaml, double dt_s);
+  PlantFixture(std::string_view params_yaml, double dt_s, runtime::Resources* resources = nullptr,
+               bool initialize = true);
   config::Node node;
   std::unique_ptr<config::MapReader> params;
   std::unique_ptr<MulticopterPlant> plant;
@@ -82,6 +84,8 @@ struct PlantFixture {
   double dt_s;
   std::int64_t tick = 0;
   void step();
+  /// Simulated time at the start of the next step.
+  double time_s() const { return static_cast<double>(tick) * dt_s; }
 };
 
 }  // namespace canyon::models::test

@@ -34,6 +34,8 @@ class RateLimiter {
  public:
   RateLimiter() = default;
   RateLimiter(double max_rate_per_s, double dt_s) : step_(max_rate_per_s * dt_s) {}
+  /// Changes the rate, keeping the output (a live retune).
+  void set_rate(double max_rate_per_s, double dt_s) { step_ = max_rate_per_s * dt_s; }
   void reset(double value) { y_ = value; }
   double update(double x) {
     y_ += std::clamp(x - y_, -step_, step_);
@@ -107,6 +109,16 @@ class Pid {
     p_ = p;
     dt_ = dt_s;
     d_filter_.configure(p.derivative_filter_tau_s, dt_s);
+  }
+  /// New gains and limits between steps (a live retune): the integrator keeps its
+  /// output ki * integral (bumpless when ki changes), clamped to the new limit; the
+  /// derivative history carries over.
+  void retune(const Params& p) {
+    const double held = integral_output();
+    p_ = p;
+    d_filter_.configure(p.derivative_filter_tau_s, dt_);
+    const double bounded = std::clamp(held, -p_.integrator_limit, p_.integrator_limit);
+    integral_ = p_.ki != 0.0 ? bounded / p_.ki : 0.0;
   }
   void reset(double integral_output = 0.0) {
     integral_ = p_.ki != 0.0 ? integral_output / p_.ki : 0.0;

@@ -35,7 +35,15 @@ InsGnssEkfModule::InsGnssEkfModule(runtime::ModuleSpec& spec)
       sensors_(declare_output<msg::VehicleSensors>("sensors", "", "vehicle-sensor facade from the estimate")),
       error_(declare_output<msg::NavigationError>("error", "", "estimate minus truth, NEES")) {
   auto& p = spec.params;
-  {
+  // One origin per scenario: the world's (docs/scenarios.md); `origin:` here only for an
+  // estimator built outside a scenario with a world.
+  const auto* scenario_origin = spec.resources != nullptr ? spec.resources->find<models::Geodetic>("origin") : nullptr;
+  if (scenario_origin != nullptr) {
+    if (p.has("origin")) {
+      throw InputError(p.node("origin").location(), "origin: the scenario's origin is set once, in `world: origin:`; remove it here");
+    }
+    origin_ = *scenario_origin;
+  } else {
     config::MapReader o = p.optional_map("origin");
     origin_.lat_rad = deg_to_rad(o.optional<double>("latitude_deg", 0.0, {.min = -90.0, .max = 90.0}));
     origin_.lon_rad = deg_to_rad(o.optional<double>("longitude_deg", 0.0, {.min = -180.0, .max = 360.0}));
@@ -45,7 +53,8 @@ InsGnssEkfModule::InsGnssEkfModule(runtime::ModuleSpec& spec)
   earth_rotation_ = p.optional<bool>("earth_rotation", false);
   params_.gate_probability =
       p.optional<double>("gate_probability", 0.999, {.min = 0.5, .max = 1.0});
-  ground_altitude_msl_m_ = p.optional<double>("ground_altitude_msl_m", 0.0);
+  // Flat ground at the origin's altitude unless said otherwise.
+  ground_altitude_msl_m_ = p.optional<double>("ground_altitude_msl_m", scenario_origin != nullptr ? origin_.alt_m : 0.0);
 
   {
     // Defaults: a consumer MEMS IMU (docs/estimation.md, "Configuration").
@@ -99,9 +108,13 @@ InsGnssEkfModule::InsGnssEkfModule(runtime::ModuleSpec& spec)
     } else {
       // Configured values; the keys of the other mode stay unread and are reported.
       EkfInitialState& c = configured_;
-      c.position_enu_m = i.required<Vec3>("position_enu_m");
+      // A vehicle from a template starts where its entry says (the plant's start).
+      const runtime::VehicleContext* vehicle = spec.vehicle;
+      c.position_enu_m = vehicle != nullptr ? i.optional<Vec3>("position_enu_m", vehicle->start_position_enu_m)
+                                            : i.required<Vec3>("position_enu_m");
       c.velocity_enu_mps = i.optional<Vec3>("velocity_enu_mps", Vec3::Zero(), {.min = -1e3, .max = 1e3});
-      const Vec3 euler = deg_to_rad(i.optional<Vec3>("euler_deg", Vec3::Zero(), {.min = -360.0, .max = 360.0}));
+      const Vec3 euler = deg_to_rad(i.optional<Vec3>("euler_deg", Vec3(0.0, 0.0, vehicle != nullptr ? vehicle->start_yaw_deg : 0.0),
+                                                     {.min = -360.0, .max = 360.0}));
       c.attitude_enu_flu = q_enu_flu_from_euler({euler.x(), euler.y(), euler.z()});
       c.position_sigma_m = i.optional<Vec3>("position_sigma_m", Vec3::Constant(5.0), positive());
       c.velocity_sigma_mps = i.optional<Vec3>("velocity_sigma_mps", Vec3::Constant(0.5), positive());

@@ -9,7 +9,12 @@
 ///          `status` (msg::FcsStatus)
 /// Parameters (config `params:`): `vehicle_file` (geometry, mass, propulsion model the
 ///   flight software knows), `payload_kg`, `gains:` (docs/fcs.md; defaults below are the
-///   S1000 tuning), `limits:`, `sticks:`, `output:`.
+///   S1000 tuning), `limits:`, `sticks:`, `output:`, `hover_thrust:` (the estimator).
+///   Live (kReconfigure, docs/fcs.md "Live parameters"): payload_kg, gains.*.kp/ki/kd,
+///   gains.{roll,pitch,yaw,altitude}.ref_natural_frequency_radps, the track-to gains,
+///   limits.* (SI), hover_thrust.*; read only at initialise: min/max_rotor_thrust_N.
+/// State (registry, read-only): `mass.hover_thrust`, `mass.hover_thrust_std`,
+///   `mass.innovation_mps2`, `mass.landed`.
 
 #include <memory>
 
@@ -25,7 +30,13 @@ class FcsModule final : public runtime::Module {
   void initialize(const runtime::InitContext& ctx) override;
   void step(const runtime::StepContext& ctx) override;
 
+ protected:
+  void on_parameter_written(std::string_view name) override;
+  void register_states(runtime::Registry& reg, const std::string& prefix) override;
+
  private:
+  void declare_parameters();
+
   runtime::Input<msg::VehicleSensors>& sensors_;
   runtime::Input<msg::AutopilotCommands>& autopilot_;
   runtime::Input<msg::ActuatorCommands>& bypass_;
@@ -36,6 +47,7 @@ class FcsModule final : public runtime::Module {
   double payload_kg_ = 0.0;
   double airframe_mass_kg_ = 0.0;
   std::unique_ptr<FlightControlSystem> fcs_;
+  FcsMassState mass_;  ///< copied from fcs_ after each step (registered states)
 };
 
 /// Reads FCS tuning from a `gains:`/`limits:`/`sticks:`/`output:` block over `p`.

@@ -55,6 +55,24 @@ FlightControlSystem::FlightControlSystem(FcsParams params, double dt_s)
     : p_(std::move(params)),
       dt_(dt_s),
       allocator_(p_.rotors, p_.cq0 / p_.ct0, p_.min_rotor_thrust_N, p_.max_rotor_thrust_N) {
+  roll_pid_.configure({}, dt_);
+  pitch_pid_.configure({}, dt_);
+  yaw_pid_.configure({}, dt_);
+  roll_rate_pid_.configure({}, dt_);
+  pitch_rate_pid_.configure({}, dt_);
+  yaw_rate_pid_.configure({}, dt_);
+  altitude_pid_.configure({}, dt_);
+  vspeed_pid_.configure({}, dt_);
+  fwd_speed_pid_.configure({}, dt_);
+  lat_speed_pid_.configure({}, dt_);
+  for (auto& l : throttle_limiter_) l = RateLimiter(p_.throttle_rate_limit_per_s, dt_);
+  configure_loops();
+  hover_ = initial_hover_thrust_state(1.0, p_.hover_thrust);
+  mass_.hover_thrust = hover_.hover_thrust;
+  mass_.hover_thrust_std = std::sqrt(hover_.variance);
+}
+
+void FlightControlSystem::configure_loops() {
   const double a = p_.max_moment_accel_radps2;
   roll_ref_.configure(ref_params(p_.roll, p_.max_roll_rate_radps), dt_);
   pitch_ref_.configure(ref_params(p_.pitch, p_.max_pitch_rate_radps), dt_);
@@ -62,19 +80,42 @@ FlightControlSystem::FlightControlSystem(FcsParams params, double dt_s)
   altitude_ref_.configure(ref_params(p_.altitude, std::max(p_.max_climb_mps, p_.max_descent_mps),
                                      p_.max_vertical_accel_mps2),
                           dt_);
-  roll_pid_.configure(pid_params(p_.roll, a), dt_);
-  pitch_pid_.configure(pid_params(p_.pitch, a), dt_);
-  yaw_pid_.configure(pid_params(p_.yaw, p_.max_yaw_accel_radps2), dt_);
-  roll_rate_pid_.configure(pid_params(p_.roll_rate, a), dt_);
-  pitch_rate_pid_.configure(pid_params(p_.pitch_rate, a), dt_);
-  yaw_rate_pid_.configure(pid_params(p_.yaw_rate, p_.max_yaw_accel_radps2), dt_);
-  altitude_pid_.configure(pid_params(p_.altitude, p_.max_vertical_accel_mps2), dt_);
-  vspeed_pid_.configure(pid_params(p_.vertical_speed, p_.max_vertical_accel_mps2), dt_);
-  fwd_speed_pid_.configure(pid_params(p_.ground_speed, p_.max_horizontal_accel_mps2), dt_);
-  lat_speed_pid_.configure(pid_params(p_.ground_speed, p_.max_horizontal_accel_mps2), dt_);
+  // retune keeps each integrator's output, so a gain change mid-flight is bumpless.
+  roll_pid_.retune(pid_params(p_.roll, a));
+  pitch_pid_.retune(pid_params(p_.pitch, a));
+  yaw_pid_.retune(pid_params(p_.yaw, p_.max_yaw_accel_radps2));
+  roll_rate_pid_.retune(pid_params(p_.roll_rate, a));
+  pitch_rate_pid_.retune(pid_params(p_.pitch_rate, a));
+  yaw_rate_pid_.retune(pid_params(p_.yaw_rate, p_.max_yaw_accel_radps2));
+  altitude_pid_.retune(pid_params(p_.altitude, p_.max_vertical_accel_mps2));
+  vspeed_pid_.retune(pid_params(p_.vertical_speed, p_.max_vertical_accel_mps2));
+  fwd_speed_pid_.retune(pid_params(p_.ground_speed, p_.max_horizontal_accel_mps2));
+  lat_speed_pid_.retune(pid_params(p_.ground_speed, p_.max_horizontal_accel_mps2));
   for (auto& f : stick_filter_) f.configure(p_.stick_filter_tau_s, dt_);
-  for (auto& l : throttle_limiter_) l = RateLimiter(p_.throttle_rate_limit_per_s, dt_);
+  for (auto& l : throttle_limiter_) l.set_rate(p_.throttle_rate_limit_per_s, dt_);
   for (auto& f : throttle_filter_) f.configure(p_.throttle_filter_tau_s, dt_);
+  accel_filter_.configure(p_.hover_accel_filter_tau_s, dt_);
+  collective_filter_.configure(p_.hover_accel_filter_tau_s, dt_);
+}
+
+void FlightControlSystem::retune(const FcsParams& params) {
+  const bool new_nominal_mass = params.mass_kg != p_.mass_kg;
+  // Vehicle geometry and the thrust range shaped the allocator: keep them.
+  std::vector<RotorGeometry> rotors = std::move(p_.rotors);
+  const double min_thrust = p_.min_rotor_thrust_N, max_thrust = p_.max_rotor_thrust_N;
+  p_ = params;
+  p_.rotors = std::move(rotors);
+  p_.min_rotor_thrust_N = min_thrust;
+  p_.max_rotor_thrust_N = max_thrust;
+  configure_loops();
+  if (new_nominal_mass) {
+    hover_ = initial_hover_thrust_state(1.0, p_.hover_thrust);
+  } else {
+    hover_.hover_thrust = std::clamp(hover_.hover_thrust, p_.hover_thrust.min_hover_thrust,
+                                     p_.hover_thrust.max_hover_thrust);
+  }
+  mass_.hover_thrust = hover_.hover_thrust;
+  mass_.hover_thrust_std = std::sqrt(hover_.variance);
 }
 
 double FlightControlSystem::throttle_for_thrust(double thrust_N, double bus_voltage_V) const {
@@ -185,6 +226,47 @@ double FlightControlSystem::longitudinal_pitch_command(const msg::VehicleSensors
     }
   }
   return 0.0;
+}
+
+void FlightControlSystem::update_ground_and_mass(const msg::VehicleSensors& s) {
+  const double vz = s.velocity_enu_mps.z();
+  if (!ground_known_) {
+    // First step: standing on the ground, or started in the air.
+    mass_.landed = s.altitude_agl_m < p_.start_landed_max_agl_m && std::abs(vz) < p_.liftoff_climb_mps;
+    last_vz_ = vz;
+    accel_filter_.reset(0.0);
+    collective_filter_.reset(mass_.landed ? 0.0 : hover_.hover_thrust);
+    ground_known_ = true;
+  }
+  const double accel_up = accel_filter_.update((vz - last_vz_) / dt_);
+  const double collective = collective_filter_.update(last_collective_ratio_);
+  last_vz_ = vz;
+
+  if (mass_.landed) {
+    if (vz > p_.liftoff_climb_mps) {
+      // Lift-off: the estimator starts from what the ground taught (its prior, or the
+      // ramped value), unsure of it.
+      mass_.landed = false;
+      hover_.variance = std::max(hover_.variance, p_.hover_thrust.initial_std * p_.hover_thrust.initial_std);
+      hover_.rejected_s = 0.0;
+      accel_filter_.reset(0.0);
+      collective_filter_.reset(last_collective_ratio_);
+    }
+  } else {
+    // Touchdown (as the FMS's detector: commanded down, yet still; no altitude trusted).
+    still_commanded_down_s_ = commanded_down_ && std::abs(vz) < p_.landed_max_climb_mps ? still_commanded_down_s_ + dt_ : 0.0;
+    if (still_commanded_down_s_ >= p_.landed_still_s) {
+      mass_.landed = true;
+      still_commanded_down_s_ = 0.0;
+    }
+  }
+  if (!mass_.landed) {
+    const HoverThrustStep step = update_hover_thrust(hover_, {collective, accel_up}, p_.hover_thrust, dt_);
+    hover_ = step.state;
+    mass_.innovation_mps2 = step.innovation_mps2;
+  }
+  mass_.hover_thrust = hover_.hover_thrust;
+  mass_.hover_thrust_std = std::sqrt(hover_.variance);
 }
 
 void FlightControlSystem::update(const msg::VehicleSensors& s, const msg::AutopilotCommands& ap,
@@ -304,7 +386,12 @@ void FlightControlSystem::update(const msg::VehicleSensors& s, const msg::Autopi
     alpha_r = yaw_pid_.update(heading_error(ref, s.heading_rad), 0.0, ff, &r);
   }
 
-  // Thrust channel -> collective force.
+  // Thrust channel -> collective force. The weight to carry is the nominal one times the
+  // hover-thrust estimate (1 when the estimate is not used).
+  update_ground_and_mass(s);
+  const bool on_ground = mass_.landed;
+  const double weight_N =
+      p_.mass_kg * p_.gravity_mps2 * (p_.use_hover_thrust_estimate ? hover_.hover_thrust : 1.0);
   const auto thr = static_cast<msg::ThrMode>(modes.thr_mode);
   const double vz = s.velocity_enu_mps.z();
   double az = 0.0;
@@ -314,10 +401,18 @@ void FlightControlSystem::update(const msg::VehicleSensors& s, const msg::Autopi
     collective = 0.5 * (stick_filter_[3].value() + 1.0) * n * p_.max_rotor_thrust_N;
     altitude_ref_.reset(s.altitude_msl_m, vz);
     st.altitude_cmd_m = s.altitude_msl_m;
+    commanded_down_ = collective < 0.5 * weight_N;
   } else {
     const bool agl = thr != msg::ThrMode::kAltMslHold;  // VSPD reports AGL too
     const double alt = agl ? s.altitude_agl_m : s.altitude_msl_m;
     const double ground_msl = s.altitude_msl_m - s.altitude_agl_m;
+    if (on_ground) {
+      // The ground carries the vehicle: integrators would wind down against it and the
+      // reference would run away from it. Hold both at the vehicle until lift-off.
+      altitude_pid_.reset(0.0);
+      vspeed_pid_.reset(0.0);
+      altitude_ref_.reset(alt, vz);
+    }
     double vz_cmd = 0.0;
     if (thr == msg::ThrMode::kVspdCmd) {
       vz_cmd = std::clamp(modes.vertical_speed_cmd_mps, -p_.max_descent_mps, p_.max_climb_mps);
@@ -335,13 +430,28 @@ void FlightControlSystem::update(const msg::VehicleSensors& s, const msg::Autopi
       if (!modes.landing) cmd = std::max(cmd, floor);
       st.altitude_cmd_m = cmd;
       altitude_ref_.update(cmd);
-      st.vertical_speed_cmd_mps = altitude_ref_.rate();
+      vz_cmd = altitude_ref_.rate();
+      st.vertical_speed_cmd_mps = vz_cmd;
       const double ff = p_.altitude.kd * altitude_ref_.rate() + altitude_ref_.accel();
       az = altitude_pid_.update(altitude_ref_.value() - alt, alt, ff, &vz);
     }
-    collective = p_.mass_kg * (p_.gravity_mps2 + az) / tilt;
+    commanded_down_ = vz_cmd < -0.1;
+    collective = weight_N * (1.0 + az / p_.gravity_mps2) / tilt;
+    if (on_ground) {
+      constexpr double kClimbAccelMps2 = 0.5;  // a command to climb, not noise about hover
+      if (az > kClimbAccelMps2) {
+        // Commanded up and not lifting: the vehicle is heavier than believed.
+        if (vz < 0.5 * p_.liftoff_climb_mps) {
+          hover_.hover_thrust = std::min(hover_.hover_thrust + p_.ground_hover_ramp_per_s * dt_,
+                                         p_.hover_thrust.max_hover_thrust);
+        }
+      } else {
+        collective = 0.0;  // idle on the ground (clamped to the rotors' minimum below)
+      }
+    }
   }
   collective = std::clamp(collective, n * p_.min_rotor_thrust_N, n * p_.max_rotor_thrust_N);
+  last_collective_ratio_ = collective * std::cos(s.roll_rad) * std::cos(s.pitch_rad) / (p_.mass_kg * p_.gravity_mps2);
 
   // Moments: angular accelerations times inertia, limited; FRD -> FLU.
   const double lim = p_.max_moment_accel_radps2;

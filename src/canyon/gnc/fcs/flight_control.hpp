@@ -21,6 +21,11 @@
 /// PWM outputs, landing-gear servo PWM.
 /// Autopilot disengaged: the stick modes of every channel (manual flight through the same
 /// inner loops). Bypass engaged: external motor commands pass straight through.
+/// Unknown mass: the collective feed-forward is the nominal weight times the hover-thrust
+/// estimate (hover_thrust_estimator.hpp), which runs only in flight. On the ground (own
+/// detector: commanded down yet still; lift-off when climbing) the vertical integrators
+/// and the altitude reference are held at the vehicle, the rotors idle unless commanded
+/// to climb, and a climb that does not lift the vehicle ramps the hover estimate up.
 
 #include <array>
 #include <memory>
@@ -29,6 +34,7 @@
 
 #include "canyon/gnc/control/control_allocation.hpp"
 #include "canyon/gnc/control/filters.hpp"
+#include "canyon/gnc/fcs/hover_thrust_estimator.hpp"
 #include "canyon/messages/vehicle_messages.hpp"
 
 namespace canyon::gnc {
@@ -94,6 +100,28 @@ struct FcsParams {
   double throttle_rate_limit_per_s = 1e3;  ///< slew limit of each ESC throttle command
   double throttle_filter_tau_s = 0.0;
   double min_throttle = 0.0, max_throttle = 1.0;
+
+  // Unknown mass: hover-thrust estimate, in units of the nominal weight mass_kg * g.
+  HoverThrustEstimatorParams hover_thrust{.initial_std = 0.3, .min_hover_thrust = 0.3, .max_hover_thrust = 3.0};
+  bool use_hover_thrust_estimate = true;   ///< false: the feed-forward is the nominal weight
+  double hover_accel_filter_tau_s = 0.1;   ///< low-pass on measured acceleration and collective
+  /// On the ground, commanded to climb, not rising: the hover estimate rises this fast (per
+  /// second, in nominal weights) until the vehicle lifts off.
+  double ground_hover_ramp_per_s = 0.3;
+
+  // Ground contact (the FCS's own detector; altitude is not trusted).
+  double liftoff_climb_mps = 0.3;          ///< climbing faster than this: in flight
+  double landed_max_climb_mps = 0.15;      ///< |climb| below this while commanded down ...
+  double landed_still_s = 1.0;             ///< ... for this long: on the ground
+  double start_landed_max_agl_m = 1.0;     ///< at the first step, on the ground below this AGL
+};
+
+/// What the FCS knows of its ground contact and mass (diagnostics, logged by the module).
+struct FcsMassState {
+  double hover_thrust = 1.0;      ///< hover collective / nominal weight (true mass / nominal)
+  double hover_thrust_std = 0.0;  ///< its standard deviation
+  double innovation_mps2 = 0.0;   ///< last innovation of the estimator
+  bool landed = false;            ///< on the ground (vertical integrators held, estimator frozen)
 };
 
 class FlightControlSystem {
@@ -105,7 +133,14 @@ class FlightControlSystem {
               const msg::ActuatorCommands& bypass_motors, double landing_gear_cmd,
               msg::ActuatorCommands& out, msg::FcsStatus& status);
 
+  /// Retunes between steps (a live parameter write): loops, limits, filters and the
+  /// estimator take `params`' tuning; their states (references, integrators, the hover
+  /// estimate) carry over, except that a new nominal mass restarts the hover estimate at
+  /// it. Rotor geometry and thrust range stay as constructed.
+  void retune(const FcsParams& params);
+
   const FcsParams& params() const { return p_; }
+  const FcsMassState& mass_state() const { return mass_; }
   const ControlAllocator& allocator() const { return allocator_; }
   /// Throttle that makes one rotor produce `thrust_N` at battery voltage `bus_voltage_V`
   /// in still air (inverse of the static propeller and motor model).
@@ -118,8 +153,21 @@ class FlightControlSystem {
   double longitudinal_pitch_command(const msg::VehicleSensors& s, const msg::AutopilotCommands& ap,
                                     msg::LonMode mode, msg::FcsStatus& status, double* pitch_rate_cmd);
 
+  void configure_loops();
+  /// Ground contact and the hover-thrust estimate, before the thrust channel runs.
+  void update_ground_and_mass(const msg::VehicleSensors& s);
+
   FcsParams p_;
   double dt_;
+  // Unknown mass and ground contact.
+  HoverThrustEstimatorState hover_;
+  FcsMassState mass_;
+  FirstOrderFilter accel_filter_, collective_filter_;
+  double last_vz_ = 0.0;
+  double last_collective_ratio_ = 1.0;  ///< vertical collective of the last step / nominal weight
+  double still_commanded_down_s_ = 0.0;
+  bool commanded_down_ = false;         ///< last step's vertical channel asked to descend
+  bool ground_known_ = false;
   ControlAllocator allocator_;
   // Reference filters and PIDs (state).
   ReferenceFilter2 roll_ref_, pitch_ref_, heading_ref_, altitude_ref_;

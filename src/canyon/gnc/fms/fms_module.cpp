@@ -8,6 +8,9 @@
 #include "canyon/core/text.hpp"
 #include "canyon/core/units.hpp"
 #include "canyon/gnc/fcs/flight_control.hpp"
+#include "canyon/models/earth/geo_position.hpp"
+#include "canyon/models/world/world.hpp"
+#include "canyon/runtime/resources.hpp"
 
 namespace canyon::gnc {
 
@@ -59,7 +62,8 @@ FmsModule::FmsModule(runtime::ModuleSpec& spec)
     : runtime::Module(spec.name),
       sensors_(declare_input<msg::VehicleSensors>("sensors", "", "vehicle-sensor facade")),
       autopilot_(declare_output<msg::AutopilotCommands>("autopilot", "", "autopilot facade commands")),
-      status_(declare_output<msg::FmsStatus>("status", "", "flight management status")) {
+      status_(declare_output<msg::FmsStatus>("status", "", "flight management status")),
+      resources_(spec.resources) {
   auto& params = spec.params;
   engaged_ = params.optional<bool>("engaged", true);
   if (params.has("mission_file")) {
@@ -73,10 +77,41 @@ FmsModule::FmsModule(runtime::ModuleSpec& spec)
     MapReader mission = top.map("mission");
     load(mission, file.string());
     top.finish();
-  } else {
+  } else if (params.has("mission")) {
     MapReader mission = params.map("mission");
     load(mission, "");
+  } else if (spec.vehicle != nullptr && spec.vehicle->mission != nullptr) {
+    // The vehicle entry's mission (docs/scenarios.md, "Vehicles and fleets"): a file name
+    // or an inline / generated mission map.
+    load_vehicle_mission(*spec.vehicle->mission, spec);
+  } else {
+    throw InputError(params.location(), "no mission: give params.mission_file or params.mission, or `mission:` in the vehicle entry");
   }
+}
+
+void FmsModule::load_vehicle_mission(const config::Node& mission, const runtime::ModuleSpec& spec) {
+  if (mission.is_scalar()) {
+    const auto file = spec.resolve(config::decode<std::string>(mission), mission.location());
+    config::LoadOptions opts;
+    opts.search_paths = spec.search_paths;
+    config::Node doc = config::load_file(file, opts);
+    MapReader top(doc);
+    top.allow("schema");
+    MapReader m = top.map("mission");
+    load(m, file.string());
+    top.finish();
+    return;
+  }
+  MapReader m(mission);
+  load(m, "");
+  m.finish();
+}
+
+std::optional<runtime::Module::MissionOutcome> FmsModule::mission_outcome() const {
+  if (active_ < 0) return MissionOutcome{false, "mission '" + mission_name_ + "' never started"};
+  const State& st = states_[static_cast<std::size_t>(active_)];
+  if (st.kind == Kind::kDone) return MissionOutcome{true, {}};
+  return MissionOutcome{false, "mission '" + mission_name_ + "' was in state '" + st.name + "' when the run ended"};
 }
 
 void FmsModule::load(MapReader& m, const std::string&) {
@@ -163,7 +198,14 @@ void FmsModule::load(MapReader& m, const std::string&) {
         break;
       }
       case Kind::kGoto:
-        if (!return_home) st.waypoint = s.required<Eigen::Vector3d>("waypoint_enu_m");
+        if (!return_home && s.has("waypoint")) {
+          if (s.has("waypoint_enu_m")) {
+            throw InputError(st.where, "state '" + name + "': give waypoint_enu_m or waypoint, not both");
+          }
+          st.waypoint = geodetic_waypoint(s.node("waypoint"));
+        } else if (!return_home) {
+          st.waypoint = s.required<Eigen::Vector3d>("waypoint_enu_m");
+        }
         if (return_home) st.waypoint.z() = s.optional<double>("altitude_agl_m", -1.0);
         st.speed_mps = s.optional<double>("speed_mps", default_speed_mps_, {.min = 0.0, .min_exclusive = true});
         st.radius_m = s.optional<double>("acceptance_radius_m", default_radius_m_, {.min = 0.0, .min_exclusive = true});
@@ -306,6 +348,31 @@ void FmsModule::initialize(const runtime::InitContext& ctx) {
   pending_.reserve(4 * states_.size() + 8);
   autopilot_.value().autopilot_engaged = engaged_;
   autopilot_.value().fms_engaged = engaged_;
+}
+
+Eigen::Vector3d FmsModule::geodetic_waypoint(const config::Node& node) const {
+  if (!node.is_map()) {
+    throw InputError(node.location(), "expected {latitude_deg, longitude_deg, altitude_agl_m or altitude_msl_m} "
+                                      "(an ENU waypoint is waypoint_enu_m: [east, north, AGL])");
+  }
+  const auto* world = resources_ != nullptr ? resources_->find<models::world::World>("world") : nullptr;
+  const models::Geodetic* origin = resources_ != nullptr ? resources_->find<models::Geodetic>("origin") : nullptr;
+  if (origin == nullptr && world != nullptr) origin = &world->origin();
+  if (origin == nullptr) {
+    throw InputError(node.location(), "a geodetic waypoint needs the scenario origin (`world: origin:`), "
+                                      "which this scenario does not give");
+  }
+  models::GroundHeight ground;
+  if (world != nullptr) {
+    ground = [world](double east_m, double north_m) {
+      return world->terrain().height_at(east_m, north_m).value_or(std::nan(""));
+    };
+  }
+  const models::DecodedPosition p = models::decode_position(node, *origin, ground);
+  if (p.height_agl_m < 0.0) {
+    throw InputError(node.location(), fmt::format("the waypoint is {:.2f} m below the ground under it", -p.height_agl_m));
+  }
+  return {p.p_enu_m.x(), p.p_enu_m.y(), p.height_agl_m};
 }
 
 void FmsModule::enter(int index, const msg::VehicleSensors& s) {

@@ -10,6 +10,8 @@
 /// Inputs:  `sensors` (msg::VehicleSensors)
 /// Outputs: `autopilot` (msg::AutopilotCommands), `status` (msg::FmsStatus)
 /// Parameters: `mission_file` (or inline `mission:`), `engaged` (default true).
+/// Resources: "origin" (models::Geodetic; else the world's origin) and "world" (its terrain)
+/// convert geodetic `goto` waypoints; neither is needed for `waypoint_enu_m`.
 /// State: active state, time in state, counters, entry position, previous waypoint.
 ///
 /// Named variables in conditions and targets are resolved once at initialisation; they
@@ -35,6 +37,7 @@ class FmsModule final : public runtime::Module {
   void step(const runtime::StepContext& ctx) override;
   void drain_events(std::vector<std::string>& out) override;
   void report_metrics(std::vector<std::pair<std::string, double>>& out) const override;
+  std::optional<MissionOutcome> mission_outcome() const override;
 
   enum class Kind { kCustom, kTakeoff, kAltitude, kGoto, kHold, kHeading, kLand, kRepeat, kDone };
   struct Text {  ///< an expression's source, compiled at initialise
@@ -86,6 +89,10 @@ class FmsModule final : public runtime::Module {
 
  private:
   void load(config::MapReader& mission, const std::string& file);
+  void load_vehicle_mission(const config::Node& mission, const runtime::ModuleSpec& spec);
+  /// `waypoint: {latitude_deg, longitude_deg, altitude_agl_m | altitude_msl_m}` as
+  /// [east, north, AGL] in the scenario origin's ENU frame (models/earth/geo_position.hpp).
+  Eigen::Vector3d geodetic_waypoint(const config::Node& node) const;
   void enter(int index, const msg::VehicleSensors& s);
   bool builtin_complete(const State& st, const msg::VehicleSensors& s) const;
   void builtin_targets(const State& st, const msg::VehicleSensors& s, msg::AutopilotCommands& ap);
@@ -94,6 +101,9 @@ class FmsModule final : public runtime::Module {
   runtime::Input<msg::VehicleSensors>& sensors_;
   runtime::Output<msg::AutopilotCommands>& autopilot_;
   runtime::Output<msg::FmsStatus>& status_;
+  /// Shared resources (the scenario origin "origin", the world "world") for geodetic
+  /// waypoints; read only while the mission loads.
+  const runtime::Resources* resources_;
 
   std::vector<State> states_;
   std::vector<std::string> counter_names_;

@@ -1,6 +1,7 @@
 #include "canyon/models/sensors/truth_sensor_facade.hpp"
 
 #include "canyon/config/config_tree.hpp"
+#include "canyon/models/earth/wgs84.hpp"
 
 namespace canyon::models {
 
@@ -8,7 +9,9 @@ TruthSensorFacade::TruthSensorFacade(runtime::ModuleSpec& spec)
     : runtime::Module(spec.name),
       truth_(declare_input<msg::VehicleTruth>("truth", "", "vehicle ground truth")),
       sensors_(declare_output<msg::VehicleSensors>("sensors", "", "vehicle-sensor facade")) {
-  ground_altitude_msl_m_ = spec.params.optional<double>("ground_altitude_msl_m", 0.0);
+  // Flat ground at the scenario origin's altitude unless said otherwise (the one origin).
+  const auto* origin = spec.resources != nullptr ? spec.resources->find<Geodetic>("origin") : nullptr;
+  ground_altitude_msl_m_ = spec.params.optional<double>("ground_altitude_msl_m", origin != nullptr ? origin->alt_m : 0.0);
   declare_parameter({"ground_altitude_msl_m", "m", "terrain height under the vehicle"},
                     &ground_altitude_msl_m_);
 }

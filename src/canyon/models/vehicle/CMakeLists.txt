@@ -1,6 +1,7 @@
 # Pure model (vehicle_params, vehicle_model) and its module adapter (multicopter_plant).
 add_library(canyon_models_vehicle
   vehicle_params.cpp
+  vehicle_catalog.cpp
   vehicle_model.cpp
   multicopter_plant.cpp
   trim.cpp

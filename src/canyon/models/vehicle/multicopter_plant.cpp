@@ -31,6 +31,22 @@ WorldParams read_world(config::MapReader& w) {
   return world;
 }
 
+/// A registry variable viewing plant data (kState/kOutput/kInput; parameters are declared).
+runtime::Variable view(std::string path, runtime::ScalarType type, runtime::VariableKind kind, std::string unit,
+                       std::string description, double min, double max, bool writable, void* data) {
+  runtime::Variable v;
+  v.path = std::move(path);
+  v.type = type;
+  v.kind = kind;
+  v.unit = std::move(unit);
+  v.description = std::move(description);
+  v.min = min;
+  v.max = max;
+  v.writable = writable;
+  v.data = data;
+  return v;
+}
+
 /// Object id meaning "touching nothing" in MulticopterPlant::touching_.
 constexpr world::ObjectId kNoTouch = contact::kAnalyticGround - 1;
 
@@ -82,16 +98,31 @@ MulticopterPlant::MulticopterPlant(runtime::ModuleSpec& spec)
   const config::Node& file_node = params.node("vehicle_file");
   const std::filesystem::path file =
       spec.resolve(config::decode<std::string>(file_node), file_node.location());
-  // Scenario-level overrides of vehicle keys merge over the file's `vehicle:` map.
-  params_ = load_vehicle_file(file, spec.search_paths, params.has("vehicle") ? &params.node("vehicle") : nullptr);
+  // Scenario-level overrides of vehicle keys merge over the file's `vehicle:` map. Parsed
+  // once per simulation (the catalog), shared with every plant and FCS of this file.
+  catalog_ = find_vehicle_catalog(spec);
+  vehicle_ = load_vehicle(spec, file, params.has("vehicle") ? &params.node("vehicle") : nullptr);
+  airframe_mass_kg_ = vehicle_->params.airframe_mass_kg;
+  payload_kg_ = vehicle_->params.payload_kg;
 
   config::MapReader world = params.optional_map("world");
+  const bool own_origin = world.has("origin");
   world_ = read_world(world);
+  // One origin per scenario: the world's (docs/scenarios.md). A plant outside a scenario
+  // with a world (unit tests, the check cases) keeps its own `world.origin`.
+  if (const auto* origin = spec.resources != nullptr ? spec.resources->find<Geodetic>("origin") : nullptr) {
+    if (own_origin) {
+      throw InputError(world.location(), "origin: the scenario's origin is set once, in `world: origin:`; remove it here");
+    }
+    world_.origin = *origin;
+  }
 
   config::MapReader init = params.optional_map("initial");
-  initial_position_enu_m_ = init.optional<Vec3>("position_enu_m", Vec3::Zero());
+  // A vehicle instantiated from a template starts where its vehicle entry says.
+  const runtime::VehicleContext* vehicle = spec.vehicle;
+  initial_position_enu_m_ = init.optional<Vec3>("position_enu_m", vehicle ? vehicle->start_position_enu_m : Vec3::Zero());
   initial_velocity_enu_mps_ = init.optional<Vec3>("velocity_enu_mps", Vec3::Zero());
-  initial_euler_deg_ = init.optional<Vec3>("euler_deg", Vec3::Zero());
+  initial_euler_deg_ = init.optional<Vec3>("euler_deg", Vec3(0.0, 0.0, vehicle ? vehicle->start_yaw_deg : 0.0));
   initial_body_rate_dps_ = init.optional<Vec3>("body_rate_dps", Vec3::Zero());
   initial_rate_inertial_ = init.choice("body_rate_frame", {"earth", "inertial"}, "earth") == "inertial";
   if (init.has("rotor_speed")) {
@@ -108,15 +139,32 @@ MulticopterPlant::MulticopterPlant(runtime::ModuleSpec& spec)
                                       : IntegratorKind::kEuler;
   substeps_ = params.optional<int>("substeps", 1, {.min = 1, .max = 1000});
 
+  if (params.has("payload_drop")) {
+    config::MapReader drop = params.map("payload_drop");
+    drop_.scheduled = true;
+    drop_.time_s = drop.required<double>("time_s", {.min = 0.0});
+    drop_.mass_kg = drop.required<double>("mass_kg", {.min = 0.0, .min_exclusive = true});
+  }
+
   config::MapReader contact = params.optional_map("contact");
   read_contact(contact, spec);
 
-  declare_parameter({"payload_kg", "kg", "payload point mass", 0.0, 1000.0}, &params_.payload_kg);
-  declare_parameter({"airframe_mass_kg", "kg", "airframe mass including battery", 1e-6, 1e6},
-                    &params_.airframe_mass_kg);
+  using runtime::ParameterUpdate;
+  declare_parameter({"payload_kg", "kg", "payload point mass (at the file's payload_offset_m)", 0.0, 1000.0,
+                     ParameterUpdate::kReconfigure},
+                    &payload_kg_);
+  declare_parameter({"airframe_mass_kg", "kg", "airframe mass including battery", 1e-6, 1e6,
+                     ParameterUpdate::kReconfigure},
+                    &airframe_mass_kg_);
   declare_parameter({"initial.battery_soc", "1", "initial state of charge", 0.0, 1.0}, &initial_battery_soc_);
-  declare_parameter({"world.temperature_offset_K", "K", "ISA temperature offset", -80.0, 80.0},
+  declare_parameter({"world.temperature_offset_K", "K", "ISA temperature offset", -80.0, 80.0,
+                     ParameterUpdate::kReconfigure},
                     &world_.temperature_offset_K);
+  if (drop_.scheduled) {
+    declare_parameter({"payload_drop.time_s", "s", "time the payload drop happens", 0.0}, &drop_.time_s);
+    declare_parameter({"payload_drop.mass_kg", "kg", "mass released by the payload drop", 0.0, 1000.0},
+                      &drop_.mass_kg);
+  }
   for (int i = 0; i < 3; ++i) {
     static constexpr const char* kAxis[] = {"x", "y", "z"};
     declare_parameter({fmt::format("initial.position_enu_m.{}", kAxis[i]), "m", "initial position"},
@@ -153,7 +201,7 @@ void MulticopterPlant::read_contact(config::MapReader& c, const runtime::ModuleS
       throw InputError(r.location(), "kinetic_friction must not exceed static_friction");
     }
   }
-  contact_enabled_ = requested && !params_.collision.empty();
+  contact_enabled_ = requested && !vehicle_->params.collision.empty();
   if (!contact_enabled_) return;
   if (world_.earth == EarthKind::kRound) {
     throw InputError(c.location(), "contact: the round Earth is not supported (the world geometry is local ENU); "
@@ -176,36 +224,53 @@ void MulticopterPlant::read_contact(config::MapReader& c, const runtime::ModuleS
 void MulticopterPlant::register_states(runtime::Registry& reg, const std::string& prefix) {
   if (contact_enabled_) {
     const std::string base = prefix + ".contact.";
-    reg.add({base + "in_contact", runtime::ScalarType::kBool, runtime::VariableKind::kState, "1",
-             "any collision shape touches a surface", 0.0, 1.0, false, &in_contact_});
-    reg.add({base + "count", runtime::ScalarType::kInt, runtime::VariableKind::kState, "1",
-             "contact points after the last step", 0.0, INFINITY, false, &contact_count_});
-    reg.add({base + "normal_force_N", runtime::ScalarType::kDouble, runtime::VariableKind::kOutput, "N",
-             "sum of contact normal forces (impulse / step)", 0.0, INFINITY, false, &normal_force_N_});
-    reg.add({base + "crashed", runtime::ScalarType::kBool, runtime::VariableKind::kState, "1",
-             "a crash happened (fast impact or a non-gear shape touched)", 0.0, 1.0, false, &crashed_});
-    reg.add({base + "impacts", runtime::ScalarType::kInt, runtime::VariableKind::kState, "1",
-             "impact events so far", 0.0, INFINITY, false, &impacts_});
+    reg.add(view(base + "in_contact", runtime::ScalarType::kBool, runtime::VariableKind::kState, "1",
+             "any collision shape touches a surface", 0.0, 1.0, false, &in_contact_));
+    reg.add(view(base + "count", runtime::ScalarType::kInt, runtime::VariableKind::kState, "1",
+             "contact points after the last step", 0.0, INFINITY, false, &contact_count_));
+    reg.add(view(base + "normal_force_N", runtime::ScalarType::kDouble, runtime::VariableKind::kOutput, "N",
+             "sum of contact normal forces (impulse / step)", 0.0, INFINITY, false, &normal_force_N_));
+    reg.add(view(base + "crashed", runtime::ScalarType::kBool, runtime::VariableKind::kState, "1",
+             "a crash happened (fast impact or a non-gear shape touched)", 0.0, 1.0, false, &crashed_));
+    reg.add(view(base + "impacts", runtime::ScalarType::kInt, runtime::VariableKind::kState, "1",
+             "impact events so far", 0.0, INFINITY, false, &impacts_));
   }
   // Per-rotor views of the truth message, so users find `uav1.rotor3.speed_radps`.
   auto& t = truth_.value();
-  for (std::size_t i = 0; i < params_.rotors.size(); ++i) {
+  for (std::size_t i = 0; i < vehicle_->params.rotors.size(); ++i) {
     const std::string base = fmt::format("{}.rotor{}.", prefix, i);
-    reg.add({base + "speed_radps", runtime::ScalarType::kDouble, runtime::VariableKind::kState, "rad/s",
-             "rotor speed", -INFINITY, INFINITY, false, &t.rotor_speed_radps[i]});
-    reg.add({base + "current_A", runtime::ScalarType::kDouble, runtime::VariableKind::kOutput, "A",
-             "motor phase-equivalent DC current", -INFINITY, INFINITY, false, &t.motor_current_A[i]});
-    reg.add({base + "thrust_N", runtime::ScalarType::kDouble, runtime::VariableKind::kOutput, "N",
-             "rotor thrust", -INFINITY, INFINITY, false, &t.rotor_thrust_N[i]});
+    reg.add(view(base + "speed_radps", runtime::ScalarType::kDouble, runtime::VariableKind::kState, "rad/s",
+             "rotor speed", -INFINITY, INFINITY, false, &t.rotor_speed_radps[i]));
+    reg.add(view(base + "current_A", runtime::ScalarType::kDouble, runtime::VariableKind::kOutput, "A",
+             "motor phase-equivalent DC current", -INFINITY, INFINITY, false, &t.motor_current_A[i]));
+    reg.add(view(base + "thrust_N", runtime::ScalarType::kDouble, runtime::VariableKind::kOutput, "N",
+             "rotor thrust", -INFINITY, INFINITY, false, &t.rotor_thrust_N[i]));
     // The command this rotor's ESC receives (a view of the actuators input).
-    reg.add({base + "throttle", runtime::ScalarType::kDouble, runtime::VariableKind::kInput, "1",
+    reg.add(view(base + "throttle", runtime::ScalarType::kDouble, runtime::VariableKind::kInput, "1",
              "ESC throttle command", 0.0, 1.0, !actuators_.connected(),
-             const_cast<double*>(&actuators_.get().motor[i])});
+             const_cast<double*>(&actuators_.get().motor[i])));
   }
 }
 
+std::shared_ptr<const VehicleModel> MulticopterPlant::model_for(const VehicleMass& mass, bool building) const {
+  if (catalog_ != nullptr) {
+    // The catalog is filled only while the simulation is built and initialised; during
+    // the run it is read-only and a model it lacks is built privately.
+    if (building) return catalog_->model(vehicle_, mass, world_);
+    if (auto shared = catalog_->find_model(*vehicle_, mass, world_)) return shared;
+  }
+  return make_vehicle_model(*vehicle_, mass, world_);
+}
+
 void MulticopterPlant::initialize(const runtime::InitContext&) {
-  model_ = std::make_unique<VehicleModel>(params_, world_);
+  model_ = model_for(mass(), true);
+  if (drop_.scheduled) {
+    if (drop_.mass_kg > payload_kg_ + 1e-12) {
+      throw InputError(fmt::format("{}: payload_drop.mass_kg = {} kg exceeds the payload_kg = {} kg carried", name(),
+                                   drop_.mass_kg, payload_kg_));
+    }
+    drop_.model = model_for({airframe_mass_kg_, std::max(0.0, payload_kg_ - drop_.mass_kg)}, true);
+  }
   const Vec3 rate_dps = initial_body_rate_dps_;
   Vec3 rate = Vec3(units::deg_to_rad(rate_dps.x()), units::deg_to_rad(rate_dps.y()), units::deg_to_rad(rate_dps.z()));
   const EulerAngles euler{units::deg_to_rad(initial_euler_deg_.x()), units::deg_to_rad(initial_euler_deg_.y()),
@@ -226,33 +291,32 @@ void MulticopterPlant::initialize(const runtime::InitContext&) {
   min_battery_voltage_V_ = outputs_.bus_voltage_V;
 
   if (contact_enabled_) {
-    // Shapes are given about the airframe CG (as the rotors are); the state's position is
-    // the combined CG, which a payload shifts.
-    collision_ = params_.collision;
-    const Vec3 cg_offset_B = params_.cg_offset_B_m();
-    for (contact::CollisionShape& shape : collision_.shapes) shape.position_B_m -= cg_offset_B;
-    pair_table_.assign(collision_.materials.size(), {});
-    for (std::size_t m = 0; m < collision_.materials.size(); ++m) {
+    // Shapes are given about the airframe CG (as the rotors are); the detector places them
+    // from the airframe CG (airframe_position_W), so a payload change moves no shape.
+    const contact::CollisionModel& collision_model = collision();
+    pair_table_.assign(collision_model.materials.size(), {});
+    for (std::size_t m = 0; m < collision_model.materials.size(); ++m) {
       for (int k = 0; k < contact::kSurfaceKinds; ++k) {
         pair_table_[m][static_cast<std::size_t>(k)] =
-            contact::combine(collision_.materials[m], surfaces_[static_cast<std::size_t>(k)]);
+            contact::combine(collision_model.materials[m], surfaces_[static_cast<std::size_t>(k)]);
       }
     }
-    for (const auto& o : collision_.pair_overrides) {
+    for (const auto& o : collision_model.pair_overrides) {
       pair_table_[static_cast<std::size_t>(o.material)][static_cast<std::size_t>(o.surface)] = o.properties;
     }
-    detector_ = std::make_unique<contact::ContactDetector>(collision_, *contact_world_);
+    detector_ = std::make_unique<contact::ContactDetector>(collision_model, *contact_world_);
     solver_ = contact::ContactSolver(solver_params_);
     solver_.reserve(contact::kMaxBodyContacts);
     contacts_.reserve(contact::kMaxBodyContacts);
     solver_contacts_.reserve(contact::kMaxBodyContacts);
     impulses_.resize(contact::kMaxBodyContacts);
-    touching_.assign(collision_.shapes.size(), kNoTouch);
+    touching_.assign(collision().shapes.size(), kNoTouch);
     // A vehicle that starts resting on a surface (or slightly in it) settles without an
     // impact event: the initial contacts count as already touching.
     const RigidBodyState rb = model_->rigid_body(x_);
     std::vector<contact::BodyContact> initial;
-    detector_->detect(rb.p_W, rb.q_WB.toRotationMatrix(), initial);
+    const Mat3 R_WB = rb.q_WB.toRotationMatrix();
+    detector_->detect(airframe_position_W(rb.p_W, R_WB), R_WB, initial);
     for (const auto& c : initial) touching_[static_cast<std::size_t>(c.shape)] = c.object;
   }
   publish_truth();
@@ -260,7 +324,8 @@ void MulticopterPlant::initialize(const runtime::InitContext&) {
 
 void MulticopterPlant::resolve_contacts(double time_s, double h) {
   const RigidBodyState rb = model_->rigid_body(x_);
-  dropped_contacts_ += detector_->detect(rb.p_W, rb.q_WB.toRotationMatrix(), contacts_);
+  const Mat3 R_WB = rb.q_WB.toRotationMatrix();
+  dropped_contacts_ += detector_->detect(airframe_position_W(rb.p_W, R_WB), R_WB, contacts_);
   const std::size_t n = contacts_.size();
   contact_count_ = static_cast<int>(n);
   in_contact_ = n > 0;
@@ -271,7 +336,7 @@ void MulticopterPlant::resolve_contacts(double time_s, double h) {
   }
   solver_contacts_.clear();
   for (const contact::BodyContact& c : contacts_) {
-    const auto material = static_cast<std::size_t>(collision_.shapes[static_cast<std::size_t>(c.shape)].material);
+    const auto material = static_cast<std::size_t>(collision().shapes[static_cast<std::size_t>(c.shape)].material);
     solver_contacts_.push_back({c.geometry.point_W, c.geometry.normal_W, c.geometry.depth_m,
                                 pair_table_[material][static_cast<std::size_t>(c.surface)]});
   }
@@ -292,7 +357,7 @@ void MulticopterPlant::resolve_contacts(double time_s, double h) {
   }
 
   // Impacts: a shape that starts touching an object (seed: "collision objects").
-  for (std::size_t s = 0; s < collision_.shapes.size(); ++s) {
+  for (std::size_t s = 0; s < collision().shapes.size(); ++s) {
     double speed = -1.0;
     world::ObjectId object = kNoTouch;
     for (std::size_t i = 0; i < n; ++i) {
@@ -307,7 +372,7 @@ void MulticopterPlant::resolve_contacts(double time_s, double h) {
     if (!new_touch) continue;
     speed = std::max(speed, 0.0);
     max_impact_speed_mps_ = std::max(max_impact_speed_mps_, speed);
-    const bool crash = !collision_.shapes[s].gear || speed > crash_speed_mps_;
+    const bool crash = !collision().shapes[s].gear || speed > crash_speed_mps_;
     if (speed < impact_event_speed_mps_ && !crash) continue;
     ++impacts_;
     if (pending_impact_count_ < kMaxPendingImpacts) {
@@ -318,14 +383,55 @@ void MulticopterPlant::resolve_contacts(double time_s, double h) {
     }
     if (crash && !crashed_) {
       crashed_ = true;
-      if (stop_on_crash_) request_stop(fmt::format("crash: shape '{}' at {:.2f} m/s", collision_.shapes[s].name, speed));
+      if (stop_on_crash_) request_stop(fmt::format("crash: shape '{}' at {:.2f} m/s", collision().shapes[s].name, speed));
     }
   }
 }
 
 void MulticopterPlant::publish_truth() { model_->fill_truth(x_, outputs_, truth_.value()); }
 
+void MulticopterPlant::switch_model(std::shared_ptr<const VehicleModel>& next) {
+  // Mass appears or is released without an impulse: the airframe keeps its attitude, body
+  // rate and the motion of its points; the combined CG, the state's reference point, moves
+  // to where the new CG offset puts it (docs/models.md, "Payload"). Rotor speeds, battery
+  // and filters carry over (the layout depends on neither mass nor world).
+  const RigidBodyState rb = model_->rigid_body(x_);
+  const Mat3 R_WB = rb.q_WB.toRotationMatrix();
+  const Vec3 shift_B = next->cg_offset_B() - model_->cg_offset_B();
+  const Vec3 w_wrt_earth_B = rb.w_B - R_WB.transpose() * model_->omega_W();
+  x_.segment<3>(0) += R_WB * shift_B;
+  x_.segment<3>(3) += R_WB * w_wrt_earth_B.cross(shift_B);
+  model_.swap(next);
+}
+
+void MulticopterPlant::on_parameter_written(std::string_view name) {
+  if (name != "payload_kg" && name != "airframe_mass_kg" && name != "world.temperature_offset_K") return;
+  // Build first (a rejected value throws before anything changes), then switch.
+  std::shared_ptr<const VehicleModel> next = model_for(mass(), false);
+  std::shared_ptr<const VehicleModel> after_drop;
+  if (drop_.scheduled && !drop_.done) {
+    if (drop_.mass_kg > payload_kg_ + 1e-12) {
+      throw InputError(fmt::format("{}.payload_kg = {} kg is less than the scheduled payload_drop.mass_kg = {} kg",
+                                   this->name(), payload_kg_, drop_.mass_kg));
+    }
+    after_drop = model_for({airframe_mass_kg_, std::max(0.0, payload_kg_ - drop_.mass_kg)}, false);
+  }
+  switch_model(next);
+  if (after_drop) drop_.model = std::move(after_drop);
+  // Algebraic outputs (specific force, currents) at the state with the new model.
+  model_->derivative(x_, inputs_, scratch_.k1, &outputs_);
+  publish_truth();
+}
+
 void MulticopterPlant::step(const runtime::StepContext& ctx) {
+  if (drop_.scheduled && !drop_.done && ctx.time_s >= drop_.time_s - 1e-9 * ctx.dt_s) {
+    // The payload is released at the start of the first step at or after time_s.
+    switch_model(drop_.model);
+    payload_kg_ = std::max(0.0, payload_kg_ - drop_.mass_kg);
+    drop_.done = true;
+    drop_.event_pending = true;
+    drop_.done_time_s = ctx.time_s;
+  }
   inputs_.throttle = actuators_.get().motor;
   const Vec3& p_W = x_.segment<3>(0);
   inputs_.wind_W = model_->wind_to_W(wind_.get(), p_W);
@@ -360,7 +466,8 @@ void MulticopterPlant::step(const runtime::StepContext& ctx) {
   }
   if (model.layout().battery_charge >= 0) {
     min_battery_voltage_V_ = std::min(min_battery_voltage_V_, outputs_.bus_voltage_V);
-    const double cutoff = params_.battery.cell_cutoff_voltage_V * params_.battery.cells_series;
+    const BatteryParams& battery = model.params().battery;
+    const double cutoff = battery.cell_cutoff_voltage_V * battery.cells_series;
     if (!battery_cutoff_reported_ && outputs_.bus_voltage_V < cutoff) {
       battery_cutoff_reported_ = true;
       pending_events_.push_back(fmt::format("battery voltage {:.2f} V below cutoff {:.2f} V (state of charge {:.3f})",
@@ -370,11 +477,15 @@ void MulticopterPlant::step(const runtime::StepContext& ctx) {
 }
 
 void MulticopterPlant::drain_events(std::vector<std::string>& out) {
+  if (drop_.event_pending) {
+    out.push_back(fmt::format("payload drop: {:.1f} kg at t={:.1f} s", drop_.mass_kg, drop_.done_time_s));
+    drop_.event_pending = false;
+  }
   for (auto& e : pending_events_) out.push_back(std::move(e));
   pending_events_.clear();
   for (int i = 0; i < pending_impact_count_; ++i) {
     const ImpactRecord& r = pending_impacts_[static_cast<std::size_t>(i)];
-    const contact::CollisionShape& shape = collision_.shapes[static_cast<std::size_t>(r.shape)];
+    const contact::CollisionShape& shape = collision().shapes[static_cast<std::size_t>(r.shape)];
     std::string what = "the ground (z = 0)";
     if (r.object != contact::kAnalyticGround && world_resource_ != nullptr) {
       const world::ObjectInfo& o = world_resource_->object(r.object);

@@ -17,13 +17,22 @@
 ///             rotor_speed: hover|<rad/s>,
 ///             battery_soc}
 ///   integrator: rk4|rk2|euler;  substeps: integer sub-steps per rate-group period
-///   payload_kg (registry parameter, settable with --set before initialisation)
+///   payload_drop: {time_s, mass_kg}: releases mass_kg of the payload at time_s (event
+///             "payload drop: ..."); the post-drop model is prepared at initialise
+///   Registry parameters and what a write during the run does (ParameterUpdate):
+///     payload_kg, airframe_mass_kg, world.temperature_offset_K: kReconfigure (the model
+///       is rebuilt between ticks and takes effect from the next step; the airframe stays
+///       where it is, the combined CG moves with the payload, docs/models.md "Payload");
+///     initial.*, payload_drop.*: kInitOnly (settable with --set before initialisation).
 ///   contact: {enabled (default false; needs the vehicle file's `collision:` section),
 ///             crash_speed_mps, on_crash: stop|continue, impact_event_speed_mps,
 ///             bounce_speed_mps, penetration_slop_m, velocity_iterations,
 ///             position_iterations, surfaces: {ground|building|obstacle|power_line|actor:
 ///             {restitution, static_friction, kinetic_friction}}} (docs/models/contact.md)
 /// Resources: `world` (models::world::World), optional: without it the ground is z = 0.
+///   `vehicle_catalog` (VehicleCatalog), optional: the vehicle file is parsed once per
+///   simulation and plants with equal inputs share one VehicleModel; without it the plant
+///   parses and builds its own.
 /// Contact state: `<name>.contact.in_contact`, `.count`, `.normal_force_N`, `.crashed`,
 ///   `.impacts`; impacts and crashes are events (drain_events).
 
@@ -36,6 +45,7 @@
 #include "canyon/models/contact/contact_solver.hpp"
 #include "canyon/models/contact/contact_world.hpp"
 #include "canyon/models/rigid_body/integrator.hpp"
+#include "canyon/models/vehicle/vehicle_catalog.hpp"
 #include "canyon/models/vehicle/vehicle_model.hpp"
 #include "canyon/runtime/module_factory.hpp"
 
@@ -52,7 +62,12 @@ class MulticopterPlant final : public runtime::Module {
   void drain_events(std::vector<std::string>& out) override;
   void report_metrics(std::vector<std::pair<std::string, double>>& out) const override;
 
+  /// The model the next step integrates (shared with plants of equal inputs).
   const VehicleModel& model() const { return *model_; }
+  const std::shared_ptr<const VehicleModel>& shared_model() const { return model_; }
+  const VehicleDescription& vehicle() const { return *vehicle_; }
+  /// Whether the scheduled payload drop (payload_drop:) has happened.
+  bool payload_dropped() const { return drop_.done; }
   const StateVector& state() const { return x_; }
   /// Contacts found at the end of the last step (after resolution).
   const std::vector<contact::BodyContact>& contacts() const { return contacts_; }
@@ -63,9 +78,22 @@ class MulticopterPlant final : public runtime::Module {
 
  protected:
   void register_states(runtime::Registry& reg, const std::string& prefix) override;
+  /// payload_kg, airframe_mass_kg, world.temperature_offset_K written during the run:
+  /// rebuilds the model (and the post-drop one) and switches to it. Between ticks.
+  void on_parameter_written(std::string_view name) override;
 
  private:
   void publish_truth();
+  VehicleMass mass() const { return {airframe_mass_kg_, payload_kg_}; }
+  /// The model for `mass`: the catalog's while building, else a private one.
+  std::shared_ptr<const VehicleModel> model_for(const VehicleMass& mass, bool building) const;
+  /// Continues the state with `next` (another mass): the airframe keeps its pose and
+  /// motion, so the combined CG, the state's reference point, moves. Does not allocate.
+  void switch_model(std::shared_ptr<const VehicleModel>& next);
+  /// Collision volumes about the airframe CG (the vehicle file's, shared).
+  const contact::CollisionModel& collision() const { return vehicle_->params.collision; }
+  /// The airframe CG, where the collision shapes are placed from, given the combined CG.
+  Vec3 airframe_position_W(const Vec3& cg_W, const Mat3& R_WB) const { return cg_W - R_WB * model_->cg_offset_B(); }
   void read_contact(config::MapReader& contact, const runtime::ModuleSpec& spec);
   /// Detects and resolves contacts at the end of a (sub)step ending at time_s.
   void resolve_contacts(double time_s, double h);
@@ -74,9 +102,22 @@ class MulticopterPlant final : public runtime::Module {
   runtime::Input<Vec3>& wind_;
   runtime::Output<msg::VehicleTruth>& truth_;
 
-  VehicleParams params_;
+  std::shared_ptr<const VehicleDescription> vehicle_;
+  VehicleCatalog* catalog_ = nullptr;  ///< the simulation's, or null
+  double airframe_mass_kg_ = 0.0;      ///< parameters (the file's values by default)
+  double payload_kg_ = 0.0;            ///< payload carried now (the drop lowers it)
   WorldParams world_;
-  std::unique_ptr<VehicleModel> model_;
+  std::shared_ptr<const VehicleModel> model_;
+  struct PayloadDrop {
+    bool scheduled = false;
+    double time_s = 0.0;
+    double mass_kg = 0.0;
+    std::shared_ptr<const VehicleModel> model;  ///< after the drop, prepared at initialise
+    bool done = false;
+    bool event_pending = false;
+    double done_time_s = 0.0;
+  };
+  PayloadDrop drop_;
   IntegratorKind integrator_ = IntegratorKind::kRk4;
   int substeps_ = 1;
 
@@ -116,7 +157,6 @@ class MulticopterPlant final : public runtime::Module {
   contact::ContactSolverParams solver_params_;
   const world::World* world_resource_ = nullptr;
   std::shared_ptr<const contact::ContactWorld> contact_world_;
-  contact::CollisionModel collision_;  ///< shapes about the combined CG
   std::vector<std::array<contact::PairProperties, contact::kSurfaceKinds>> pair_table_;
   std::unique_ptr<contact::ContactDetector> detector_;
   contact::ContactSolver solver_;

@@ -80,6 +80,9 @@ class VehicleModel {
   const StateLayout& layout() const { return layout_; }
   const LocalTangentFrame& local_frame() const { return local_; }
   const MassProperties& mass_properties() const { return mass_; }
+  /// Position of the combined CG (the state's reference point) relative to the airframe
+  /// CG, body FLU, m (the payload pulls it).
+  const Vec3& cg_offset_B() const { return cg_offset_B_; }
   int rotor_count() const { return layout_.rotors; }
   /// Angular velocity of W relative to inertial space (zero for the flat Earth).
   const Vec3& omega_W() const { return omega_W_; }

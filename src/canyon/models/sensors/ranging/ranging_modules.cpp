@@ -79,9 +79,11 @@ Pose read_mount(MapReader& p) {
 }
 
 // Relative output directories are relative to the run's output directory (ModuleSpec::
-// out_dir) inside a simulation, else to the current directory.
+// out_dir: <out>/<vehicle> for a vehicle's module) inside a simulation, else to out/.
 std::filesystem::path read_output_dir(MapReader& p, const std::string& module, const std::filesystem::path& run_dir) {
-  const std::filesystem::path dir = p.optional<std::string>("output_dir", module);
+  // Default: the module's own name within its vehicle (`lidar` for `uav1.lidar`; the run
+  // directory of a vehicle's module is already <out>/uav1).
+  const std::filesystem::path dir = p.optional<std::string>("output_dir", module.substr(module.rfind('.') + 1));
   if (dir.is_absolute()) return dir;
   return (run_dir.empty() ? std::filesystem::path("out") : run_dir) / dir;
 }
