@@ -9,4 +9,4 @@ target_link_libraries(lidar_bench PRIVATE canyon_models_sensors_ranging_algorith
 add_executable(contact_bench contact_bench.cpp)
 target_link_libraries(contact_bench PRIVATE canyon_models_vehicle benchmark::benchmark benchmark::benchmark_main)
 add_executable(fleet_bench fleet_bench.cpp)
-target_link_libraries(fleet_bench PRIVATE canyon_fleet benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(fleet_bench PRIVATE canyon_fleet canyon_sim benchmark::benchmark benchmark::benchmark_main)

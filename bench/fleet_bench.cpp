@@ -5,6 +5,18 @@
 //                                         (density grows with N; docs/models/separation.md)
 //   BM_FleetSeparation_ConstantDensity/N  the same at 250 vehicles/km^2 (the square grows
 //                                         with N): the broad phase's O(N)
+//   BM_Fleet_TruthNav/N/W                 the whole fleet simulation: N S1000s of
+//                                         scenarios/fleet/stress_1000.yaml (full plant, FCS,
+//                                         FMS, truth navigation, contact with the default
+//                                         city, separation monitor, tracks) on W workers
+//   BM_Fleet_FullNav/N/W                  the same with each vehicle's navigation suite
+//                                         (IMU, baro, mag, GNSS with city line of sight, EKF)
+//
+// The fleet benchmarks build the scenario (not timed), run the first kWarmupS simulated
+// seconds (not timed: every vehicle takes off), then time `timed_s` more seconds of flight
+// in wall-clock time (the workers are other threads). Counters: realtime_factor =
+// simulated / wall seconds, vehicles, memory_per_vehicle_kB = resident memory the built and
+// initialised simulation added, per vehicle.
 
 #include <benchmark/benchmark.h>
 
@@ -12,8 +24,15 @@
 #include <cstdint>
 #include <vector>
 
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
 #include "canyon/core/random.hpp"
 #include "canyon/models/fleet/separation.hpp"
+#include "canyon/sim/simulation.hpp"
 
 namespace {
 
@@ -95,5 +114,81 @@ void BM_FleetSeparation_ConstantDensity(benchmark::State& state) {
   run_separation(state, 2000.0 * std::sqrt(static_cast<double>(state.range(0)) / 1000.0));
 }
 BENCHMARK(BM_FleetSeparation_ConstantDensity)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+namespace {
+
+// --- Whole fleets ------------------------------------------------------------------------
+
+const std::filesystem::path kRoot = CANYON_SOURCE_DIR;
+/// Simulated seconds run before timing: all vehicles take off together (no staggered
+/// departure) and climb out of the streets.
+constexpr double kWarmupS = 8.0;
+
+/// Resident set size of this process [kB] (/proc/self/statm).
+double resident_kB() {
+  std::ifstream statm("/proc/self/statm");
+  long pages_total = 0, pages_resident = 0;
+  statm >> pages_total >> pages_resident;
+  return static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1024.0;
+}
+
+/// The stress scenario resized to `vehicles` (crossings share them, closer together when
+/// there are more than 13 per crossing), optionally with the navigation suite.
+std::string fleet_yaml(int vehicles, bool full_navigation) {
+  const int per_site = (vehicles + 80) / 81;
+  const int side = static_cast<int>(std::ceil(std::sqrt(per_site)));
+  const double spacing_m = std::min(4.0, 16.0 / std::max(1, side - 1));
+  std::string yaml = "include:\n  - stress_1000.yaml\n";
+  if (full_navigation) yaml += "  - ../fragments/s1000_navigation.yaml\n";
+  yaml += "fleets:\n  swarm:\n    count: " + std::to_string(vehicles) +
+          "\n    departure_interval_s: 0.0\n    placement: {sites: {per_site: " + std::to_string(per_site) +
+          ", spacing_m: " + std::to_string(spacing_m) + "}}\n";
+  if (full_navigation) yaml += "templates:\n  s1000:\n    connections: {fms.sensors: nav.sensors}\n";
+  return yaml;
+}
+
+void run_fleet(benchmark::State& state, bool full_navigation) {
+  const int vehicles = static_cast<int>(state.range(0));
+  const int workers = static_cast<int>(state.range(1));
+  const double timed_s = vehicles >= 5000 ? 2.0 : 10.0;
+  canyon::runtime::ModuleFactory factory;
+  canyon::sim::register_builtin_modules(factory);
+  canyon::sim::RunOptions options;
+  options.write_outputs = false;
+  options.workers = workers;
+  double simulated = 0.0, wall = 0.0, memory_kB = 0.0;
+  for (auto _ : state) {
+    const double before_kB = resident_kB();
+    auto sim = canyon::sim::Simulation::from_string(fleet_yaml(vehicles, full_navigation),
+                                                    (kRoot / "scenarios/fleet/bench.yaml").string(), options, factory);
+    const std::int64_t warmup = sim->scheduler().ticks_for(kWarmupS);
+    while (sim->scheduler().tick() < warmup) sim->step();
+    memory_kB = resident_kB() - before_kB;
+    const std::int64_t end = warmup + sim->scheduler().ticks_for(timed_s);
+    const auto t0 = std::chrono::steady_clock::now();
+    while (sim->scheduler().tick() < end) sim->step();
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    state.SetIterationTime(elapsed);
+    simulated += timed_s;
+    wall += elapsed;
+  }
+  state.counters["vehicles"] = vehicles;
+  state.counters["workers"] = workers;
+  state.counters["realtime_factor"] = simulated / wall;
+  state.counters["memory_per_vehicle_kB"] = memory_kB / vehicles;
+}
+
+void BM_Fleet_TruthNav(benchmark::State& state) { run_fleet(state, false); }
+BENCHMARK(BM_Fleet_TruthNav)
+    ->ArgsProduct({{10, 100, 1000}, {1, 2}})
+    ->Args({10000, 2})
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+
+void BM_Fleet_FullNav(benchmark::State& state) { run_fleet(state, true); }
+BENCHMARK(BM_Fleet_FullNav)->Args({100, 2})->Args({500, 1})->Args({500, 2})->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace

@@ -23,11 +23,12 @@ row per vehicle per sample; per-vehicle logs in OUT_DIR/<vehicle>/*.csv):
   fleet_tracks.png              plan view of every track over the city's buildings, with the
                                 separation events of summary.json marked
   fleet_altitude.png            altitude of every vehicle versus time
-and, only for the vehicles named with `--vehicle NAME` (repeatable), the single-vehicle
-plots above from OUT_DIR/NAME/*.csv, written into OUT_DIR/NAME/.
+and the single-vehicle plots above from OUT_DIR/NAME/*.csv, written into OUT_DIR/NAME/,
+for the vehicles named with `--vehicle NAME` (repeatable), or for every vehicle with logs
+when there are at most five of them (the default scenario's uav1).
 
-Separation events are read from summary.json `fleet.separation_events` (or
-`fleet.events`): a list of {"kind": "lowc"|"nmac", "vehicles": [a, b] (names, or
+Separation events are read from summary.json `separation.events` (or
+`fleet.separation_events`): a list of {"kind": "lowc"|"nmac", "vehicles": [a, b] (names, or
 "vehicle_a"/"vehicle_b"), "start_s": t, "position_enu_m": [x, y, z] (optional: else the
 midpoint of the two tracks at start_s)}. Entries that cannot be placed are skipped.
 
@@ -337,6 +338,8 @@ def plot_run_dir(out_dir, only=None, footprints=None, skip=()):
 
 
 FLEET_TRACKS = "fleet_tracks.csv"
+# Vehicles with logs plotted without --vehicle (more: only those named).
+MAX_VEHICLES_BY_DEFAULT = 5
 FLEET_COLUMNS = ["time_s", "vehicle", "x_m", "y_m", "z_m", "speed_mps"]
 
 
@@ -396,10 +399,14 @@ def separation_events(out_dir, tracks):
     except json.JSONDecodeError as e:
         print(f"canyon_plot: warning: {path}: {e}; events not drawn", file=sys.stderr)
         return []
-    fleet = summary.get("fleet") if isinstance(summary, dict) else None
-    if not isinstance(fleet, dict):
+    if not isinstance(summary, dict):
         return []
-    events = fleet.get("separation_events", fleet.get("events", []))
+    # summary.json "separation": {"events": [...]} (sim/fleet_monitor.cpp); older layouts
+    # kept them under "fleet".
+    holder = summary.get("separation") if isinstance(summary.get("separation"), dict) else summary.get("fleet")
+    if not isinstance(holder, dict):
+        return []
+    events = holder.get("events", holder.get("separation_events", []))
     out = []
     for e in events if isinstance(events, list) else []:
         if not isinstance(e, dict):
@@ -489,6 +496,10 @@ def run(out_dir, selected):
     plot_fleet(out_dir, tracks, footprints)
     # Logs other than the tracks directly in out_dir (fleet-level logs) keep their plots.
     plot_run_dir(out_dir, footprints=footprints, skip=(FLEET_TRACKS,))
+    # A run with a few logging vehicles (the default scenario: one) plots each of them
+    # without being asked; a fleet only the ones named.
+    if not selected and len(vehicle_dirs(out_dir)) <= MAX_VEHICLES_BY_DEFAULT:
+        selected = vehicle_dirs(out_dir)
     for name in selected:
         vdir = os.path.join(out_dir, name)
         if not os.path.isdir(vdir):

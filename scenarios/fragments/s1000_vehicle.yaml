@@ -8,7 +8,7 @@
 templates:
   s1000:
     description: DJI S1000 octocopter, plant and truth facade
-    start_height_m: 0.5   # CG above the ground standing on the skids (placement at sites and grids)
+    start_height_m: 0.3   # CG above the ground standing on the skids (0.29 m measured; placement at sites and grids)
     modules:
       self:
         type: multicopter_plant

@@ -107,19 +107,24 @@ TEST_F(Cli, RunDefaultScenarioWritesLogAndSummary) {
   const Result r = canyon("run scenarios/default.yaml --out '" + out.string() + "' --duration 2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("completed"));
-  ASSERT_TRUE(fs::exists(out / "flight.csv"));
+  ASSERT_TRUE(fs::exists(out / "uav1" / "flight.csv"));  // a vehicle's logs go under its name
   ASSERT_TRUE(fs::exists(out / "summary.json"));
-  EXPECT_FALSE(fs::exists(out / "flight.csv.partial"));
+  EXPECT_FALSE(fs::exists(out / "uav1" / "flight.csv.partial"));
   const nlohmann::json summary = nlohmann::json::parse(read_text(out / "summary.json"));
   EXPECT_EQ(summary["status"], "completed");
   EXPECT_EQ(summary["duration_s"].get<double>(), 2.0);
   EXPECT_EQ(summary["base_ticks"].get<int>(), 2000);
   // The standard flight log (scenarios/fragments/flight_logs.yaml) is 50 Hz:
   // header + t = 0 + 100 rows.
-  EXPECT_EQ(line_count(read_text(out / "flight.csv")), 102u);
+  EXPECT_EQ(line_count(read_text(out / "uav1" / "flight.csv")), 102u);
+  // Two seconds do not fly the mission: the run completed, the mission did not, and both
+  // the summary and the console say so.
+  EXPECT_EQ(summary["mission_complete"], false);
+  EXPECT_THAT(summary["mission_incomplete_reason"][0].get<std::string>(), HasSubstr("uav1.fms: mission 'city_block_loop'"));
+  EXPECT_THAT(r.err, HasSubstr("mission_complete: false"));
   bool listed = false;
   for (const auto& log : summary["logs"]) {
-    if (log["file"] != "flight.csv") continue;
+    if (log["file"] != "uav1/flight.csv") continue;
     listed = true;
     EXPECT_EQ(log["rows"].get<int>(), 101);
   }
@@ -137,7 +142,7 @@ TEST_F(Cli, RunWithUnknownKeyExitsTwoNamingFileLineAndKey) {
   EXPECT_THAT(r.err, HasSubstr(scenario.string() + ":3:"));
   EXPECT_THAT(r.err, HasSubstr("scenario.sed"));
   EXPECT_THAT(r.err, HasSubstr("did you mean 'seed'"));
-  EXPECT_FALSE(fs::exists(out / "flight.csv"));
+  EXPECT_FALSE(fs::exists(out / "uav1" / "flight.csv"));
 }
 
 TEST_F(Cli, BadInputOnTheCommandLineExitsTwo) {
@@ -164,8 +169,8 @@ TEST_F(Cli, FailedRunExitsThreeAndLeavesPartialLogs) {
                           "' --duration 1 --set uav1.initial.velocity_enu_mps.x=1e300");
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_THAT(r.err, HasSubstr("run failed"));
-  EXPECT_FALSE(fs::exists(out / "flight.csv"));
-  EXPECT_TRUE(fs::exists(out / "flight.csv.partial"));
+  EXPECT_FALSE(fs::exists(out / "uav1" / "flight.csv"));
+  EXPECT_TRUE(fs::exists(out / "uav1" / "flight.csv.partial"));
   const nlohmann::json summary = nlohmann::json::parse(read_text(out / "summary.json"));
   EXPECT_EQ(summary["status"], "failed");
   EXPECT_THAT(summary["diagnostic"].get<std::string>(), HasSubstr("non-finite"));

@@ -34,7 +34,8 @@ class WorldCommand : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("canyon_world_command_test_" + std::to_string(::getpid()) + "_" + info->name());
+    dir_ = fs::temp_directory_path() /
+           ("canyon_world_command_test_" + std::to_string(::getpid()) + "_" + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     ASSERT_TRUE(fs::exists(kCanyon)) << kCanyon;
@@ -63,7 +64,8 @@ class WorldCommand : public ::testing::Test {
 };
 
 struct Extent {
-  double east_min = NAN, east_max = NAN, north_min = NAN, north_max = NAN, up_min = NAN, up_max = NAN;
+  double east_min = NAN, east_max = NAN, north_min = NAN, north_max = NAN, up_min = NAN,
+         up_max = NAN;
 };
 
 /// The "ENU extent of N buildings and objects [m]: east a .. b, north c .. d, up e .. f" line.
@@ -73,8 +75,8 @@ Extent extent_of(const std::string& out) {
   if (at == std::string::npos) return e;
   const std::size_t colon = out.find("]: ", at);
   if (colon == std::string::npos) return e;
-  std::sscanf(out.c_str() + colon + 3, "east %lf .. %lf, north %lf .. %lf, up %lf .. %lf", &e.east_min, &e.east_max,
-              &e.north_min, &e.north_max, &e.up_min, &e.up_max);
+  std::sscanf(out.c_str() + colon + 3, "east %lf .. %lf, north %lf .. %lf, up %lf .. %lf",
+              &e.east_min, &e.east_max, &e.north_min, &e.north_max, &e.up_min, &e.up_max);
   return e;
 }
 
@@ -82,7 +84,8 @@ Extent extent_of(const std::string& out) {
 std::pair<double, double> origin_of(const std::string& out) {
   double lat = NAN, lon = NAN;
   const std::size_t at = out.find("origin: latitude ");
-  if (at != std::string::npos) std::sscanf(out.c_str() + at, "origin: latitude %lf deg, longitude %lf deg", &lat, &lon);
+  if (at != std::string::npos)
+    std::sscanf(out.c_str() + at, "origin: latitude %lf deg, longitude %lf deg", &lat, &lon);
   return {lat, lon};
 }
 
@@ -99,12 +102,14 @@ std::array<double, 3> first_vertex(const fs::path& obj) {
 
 // Oracle by hand: a point dlat, dlon from the origin is M dlat north and N cos(lat) dlon east
 // (WGS-84 radii of curvature; second-order terms are centimetres at 400 m).
-std::pair<double, double> small_offset_east_north(double lat0_deg, double lon0_deg, double lat_deg, double lon_deg) {
+std::pair<double, double> small_offset_east_north(double lat0_deg, double lon0_deg, double lat_deg,
+                                                  double lon_deg) {
   const double a = 6378137.0, f = 1.0 / 298.257223563, e2 = f * (2.0 - f);
   const double rad = std::numbers::pi / 180.0;
   const double s = std::sin(lat0_deg * rad), w = std::sqrt(1.0 - e2 * s * s);
   const double n_radius = a / w, m_radius = a * (1.0 - e2) / (w * w * w);
-  return {n_radius * std::cos(lat0_deg * rad) * (lon_deg - lon0_deg) * rad, m_radius * (lat_deg - lat0_deg) * rad};
+  return {n_radius * std::cos(lat0_deg * rad) * (lon_deg - lon0_deg) * rad,
+          m_radius * (lat_deg - lat0_deg) * rad};
 }
 
 TEST_F(WorldCommand, OriginPutsTheCityInThatFramesEnuAndPrintsTheExtent) {
@@ -123,9 +128,11 @@ TEST_F(WorldCommand, OriginPutsTheCityInThatFramesEnuAndPrintsTheExtent) {
 
   // The default scenario's origin, south-west of the file's centre.
   const double lat0 = 60.1699, lon0 = 24.9384;
-  const Result moved = canyon("world " + kHelsinki + " --origin 60.1699,24.9384,20 --obj " + origin_obj.string());
+  const Result moved =
+      canyon("world " + kHelsinki + " --origin 60.1699,24.9384,20 --obj " + origin_obj.string());
   ASSERT_EQ(moved.exit_code, 0) << moved.err;
-  EXPECT_THAT(moved.out, HasSubstr("origin: latitude 60.1699000 deg, longitude 24.9384000 deg, altitude 20.00 m (--origin)"));
+  EXPECT_THAT(moved.out, HasSubstr("origin: latitude 60.1699000 deg, longitude 24.9384000 deg, "
+                                   "altitude 20.00 m (--origin)"));
   const Extent e1 = extent_of(moved.out);
   const auto [east_c, north_c] = small_offset_east_north(lat0, lon0, lat_c, lon_c);
   EXPECT_GT(east_c, 300.0);
@@ -150,22 +157,27 @@ TEST_F(WorldCommand, BadOriginExitsTwo) {
 
 TEST_F(WorldCommand, ScenarioSwapsTheDefaultCityForTheOsmFile) {
   const fs::path scenario = dir_ / "helsinki.yaml";
-  std::ofstream(scenario) << "include: " << (fs::current_path() / "scenarios/default.yaml").string() << R"(
+  std::ofstream(scenario) << "include: " << (fs::current_path() / "scenarios/default.yaml").string()
+                          << R"(
 world:
   city: !replace {source: data/cities/helsinki_center_2019.osm.pbf}
   traffic: !delete
 )";
   const Result r = canyon("describe " + scenario.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("world.city.source: data/cities/helsinki_center_2019.osm.pbf  # " + scenario.string() + ":3"));
+  EXPECT_THAT(r.out, HasSubstr("world.city.source: data/cities/helsinki_center_2019.osm.pbf  # " +
+                               scenario.string() + ":3"));
   EXPECT_THAT(r.out, Not(HasSubstr("world.city.procedural")));
   EXPECT_THAT(r.out, Not(HasSubstr("world.traffic")));
   EXPECT_THAT(r.out, HasSubstr("world.origin.latitude_deg"));  // siblings stay
 
-  std::ofstream(dir_ / "typo.yaml") << "include: " << scenario.string() << "\nworld:\n  trafic: !delete\n";
+  std::ofstream(dir_ / "typo.yaml")
+      << "include: " << scenario.string() << "\nworld:\n  trafic: !delete\n";
   const Result typo = canyon("describe " + (dir_ / "typo.yaml").string());
   EXPECT_EQ(typo.exit_code, 2);
-  EXPECT_THAT(typo.err, HasSubstr("typo.yaml:3:3: world.trafic: '!delete': no earlier file sets 'world.trafic'"));
+  EXPECT_THAT(
+      typo.err,
+      HasSubstr("typo.yaml:3:3: world.trafic: '!delete': no earlier file sets 'world.trafic'"));
 }
 
 }  // namespace

@@ -41,15 +41,10 @@ double rms(const std::vector<double>& v) {
 // default.yaml, wind/gust_and_turbulence.yaml); on the estimate they are one include away.
 constexpr const char* kHoverOnEstimate = R"(
 include: [scenarios/hover.yaml, scenarios/fragments/s1000_navigation.yaml]
-modules:
-  nav: {params: {initialization: {position_enu_m: [0.0, 0.0, 30.0]}}}
 )";
 constexpr const char* kLoopOnEstimate = R"(
 include: [scenarios/waypoint_loop.yaml, scenarios/fragments/s1000_navigation.yaml]
-modules:
-  nav: {params: {initialization: {position_enu_m: [0.0, 0.0, 0.5]}}}
-connections:
-  fms.sensors: nav.sensors
+templates: {s1000: {connections: {fms.sensors: nav.sensors}}}
 )";
 
 /// Which module and output feed `module.input`.
@@ -68,20 +63,20 @@ TEST(EstimatedFlight, TheFcsAndFmsReadTheEkfFacade) {
   for (const char* file : {kLoopOnEstimate, "scenarios/waypoint_loop_wind.yaml", "scenarios/wall_follow.yaml",
                            "scenarios/wall_follow_wind.yaml"}) {
     auto s = flight_test::build(file);
-    EXPECT_EQ(source_of(*s, "fcs", "sensors"), "nav.sensors") << file;
-    EXPECT_EQ(source_of(*s, "fms", "sensors"), "nav.sensors") << file;
-    EXPECT_EQ(source_of(*s, "nav", "imu"), "imu.measurement") << file;
-    EXPECT_EQ(source_of(*s, "nav", "gnss"), "gps.fix") << file;
+    EXPECT_EQ(source_of(*s, "uav1.fcs", "sensors"), "uav1.nav.sensors") << file;
+    EXPECT_EQ(source_of(*s, "uav1.fms", "sensors"), "uav1.nav.sensors") << file;
+    EXPECT_EQ(source_of(*s, "uav1.nav", "imu"), "uav1.imu.measurement") << file;
+    EXPECT_EQ(source_of(*s, "uav1.nav", "gnss"), "uav1.gps.fix") << file;
   }
   for (const char* file : {kHoverOnEstimate, "scenarios/fcs/altitude_step.yaml", "scenarios/fcs/heading_step.yaml",
                            "scenarios/fcs/ground_speed_step.yaml", "scenarios/fcs/step_responses.yaml"}) {
     auto s = flight_test::build(file);
-    EXPECT_EQ(source_of(*s, "fcs", "sensors"), "nav.sensors") << file;
+    EXPECT_EQ(source_of(*s, "uav1.fcs", "sensors"), "uav1.nav.sensors") << file;
   }
   // The truth fragment switches both back.
   auto t = flight_test::build("include: [scenarios/waypoint_loop_wind.yaml, scenarios/fragments/truth_navigation.yaml]\n");
-  EXPECT_EQ(source_of(*t, "fcs", "sensors"), "sensors1.sensors");
-  EXPECT_EQ(source_of(*t, "fms", "sensors"), "sensors1.sensors");
+  EXPECT_EQ(source_of(*t, "uav1.fcs", "sensors"), "uav1.sensors.sensors");
+  EXPECT_EQ(source_of(*t, "uav1.fms", "sensors"), "uav1.sensors.sensors");
 }
 
 /// Estimator checks over the samples with `in_flight`: horizontal EKF error RMS within the
@@ -91,12 +86,12 @@ struct NavFigures {
   double horizontal_rms_m, vertical_rms_m, velocity_rms_mps, attitude_rms_deg, gnss_rms_m, gnss_used;
 };
 
-const std::vector<std::string> kNavVars = {"nav.error.position_enu_m.x", "nav.error.position_enu_m.y",
-                                           "nav.error.position_enu_m.z", "nav.error.velocity_enu_mps.x",
-                                           "nav.error.velocity_enu_mps.y", "nav.error.velocity_enu_mps.z",
-                                           "nav.error.attitude_enu_rad.x", "nav.error.attitude_enu_rad.y",
-                                           "nav.error.attitude_enu_rad.z", "gps.horizontal_error_m",
-                                           "nav.estimate.gnss_used", "nav.error.valid"};
+const std::vector<std::string> kNavVars = {"uav1.nav.error.position_enu_m.x", "uav1.nav.error.position_enu_m.y",
+                                           "uav1.nav.error.position_enu_m.z", "uav1.nav.error.velocity_enu_mps.x",
+                                           "uav1.nav.error.velocity_enu_mps.y", "uav1.nav.error.velocity_enu_mps.z",
+                                           "uav1.nav.error.attitude_enu_rad.x", "uav1.nav.error.attitude_enu_rad.y",
+                                           "uav1.nav.error.attitude_enu_rad.z", "uav1.gps.horizontal_error_m",
+                                           "uav1.nav.estimate.gnss_used", "uav1.nav.error.valid"};
 
 NavFigures nav_figures(const Trace& tr, std::size_t first, const std::vector<bool>& in_flight) {
   std::vector<double> h, v, vel, att, gnss, used;
@@ -130,7 +125,7 @@ void check_nav(const NavFigures& n, const char* what, double max_velocity_mps, d
 
 
 TEST(EstimatedFlight, HoverHoldsAltitude) {
-  std::vector<std::string> vars = {"uav1.truth.position_enu_m.z", "nav.sensors.altitude_agl_m"};
+  std::vector<std::string> vars = {"uav1.truth.position_enu_m.z", "uav1.nav.sensors.altitude_agl_m"};
   vars.insert(vars.end(), kNavVars.begin(), kNavVars.end());
   const Trace tr = fly(kHoverOnEstimate, vars);
   std::vector<double> truth_err, est_err;
@@ -152,7 +147,7 @@ TEST(EstimatedFlight, HoverHoldsAltitude) {
 }
 
 TEST(EstimatedFlight, AltitudeStepTenMetres) {
-  const Trace tr = fly("scenarios/fcs/altitude_step.yaml", {"uav1.truth.position_enu_m.z", "nav.sensors.altitude_agl_m"});
+  const Trace tr = fly("scenarios/fcs/altitude_step.yaml", {"uav1.truth.position_enu_m.z", "uav1.nav.sensors.altitude_agl_m"});
   const auto& z = tr.columns[1];  // the step response of what the controller sees
   const double peak = *std::max_element(z.begin(), z.end());
   const double settle = settling_time(tr, z, 40.0, 0.2, 5.0);
@@ -168,7 +163,7 @@ TEST(EstimatedFlight, AltitudeStepTenMetres) {
 }
 
 TEST(EstimatedFlight, HeadingStepNinetyDegrees) {
-  const Trace tr = fly("scenarios/fcs/heading_step.yaml", {"uav1.truth.heading_rad", "nav.sensors.heading_rad"});
+  const Trace tr = fly("scenarios/fcs/heading_step.yaml", {"uav1.truth.heading_rad", "uav1.nav.sensors.heading_rad"});
   const auto truth = flight_test::heading_deg(tr.columns[0]);
   const auto est = flight_test::heading_deg(tr.columns[1]);
   const double peak = *std::max_element(est.begin(), est.end());
@@ -198,12 +193,12 @@ TEST(EstimatedFlight, GroundSpeedStep) {
 /// fcs.status) and of the truth (the truth position against the leg), mission complete.
 void check_loop(const char* name, const std::string& scenario, double max_est_rms, double max_truth_rms, double max_velocity_mps,
                 double max_attitude_deg) {
-  std::vector<std::string> vars = {"fms.status.state",           "uav1.truth.position_enu_m.x",
-                                   "uav1.truth.position_enu_m.y", "fms.status.prev_wp_enu_m.x",
-                                   "fms.status.prev_wp_enu_m.y",  "fms.status.next_wp_enu_m.x",
-                                   "fms.status.next_wp_enu_m.y",  "fcs.status.cross_track_error_m",
-                                   "fms.status.complete",         "nav.estimate.position_enu_m.x",
-                                   "nav.estimate.position_enu_m.y"};
+  std::vector<std::string> vars = {"uav1.fms.status.state",           "uav1.truth.position_enu_m.x",
+                                   "uav1.truth.position_enu_m.y", "uav1.fms.status.prev_wp_enu_m.x",
+                                   "uav1.fms.status.prev_wp_enu_m.y",  "uav1.fms.status.next_wp_enu_m.x",
+                                   "uav1.fms.status.next_wp_enu_m.y",  "uav1.fcs.status.cross_track_error_m",
+                                   "uav1.fms.status.complete",         "uav1.nav.estimate.position_enu_m.x",
+                                   "uav1.nav.estimate.position_enu_m.y"};
   vars.insert(vars.end(), kNavVars.begin(), kNavVars.end());
   const Trace tr = fly(scenario, vars);
   std::vector<double> est, truth;
@@ -240,8 +235,8 @@ TEST(EstimatedFlight, WaypointLoopFiveMetresPerSecondWind) {
 /// Wall following needs no GNSS across the street (the range sensor holds the distance),
 /// only the velocity and attitude estimates.
 void check_wall_follow(const std::string& scenario, double max_rms) {
-  std::vector<std::string> vars = {"fms.status.complete", "fms.counter.blocks", "wall.measurement.range_m",
-                                   "wall.measurement.valid", "fms.status.state"};
+  std::vector<std::string> vars = {"uav1.fms.status.complete", "uav1.fms.counter.blocks", "uav1.wall.measurement.range_m",
+                                   "uav1.wall.measurement.valid", "uav1.fms.status.state"};
   vars.insert(vars.end(), kNavVars.begin(), kNavVars.end());
   const Trace tr = fly(scenario, vars);
   EXPECT_EQ(tr.columns[0].back(), 1.0);
@@ -283,8 +278,8 @@ TEST(EstimatedFlight, SameSeedGivesByteIdenticalLogsWithOneAndTwoWorkers) {
     o.duration_s = 40.0;  // takeoff and the first leg with its corner
     auto s = flight_test::build(kLoopOnEstimate, o);
     EXPECT_EQ(s->run(), sim::RunStatus::kCompleted);
-    return read_text(dir / sub / "navigation.csv") + read_text(dir / sub / "flight.csv") +
-           read_text(dir / sub / "gnss.csv");
+    return read_text(dir / sub / "uav1" / "navigation.csv") + read_text(dir / sub / "uav1" / "flight.csv") +
+           read_text(dir / sub / "uav1" / "gnss.csv");
   };
   const std::string one = run("one", 1, std::nullopt);
   ASSERT_GT(one.size(), 100000u);
@@ -293,12 +288,12 @@ TEST(EstimatedFlight, SameSeedGivesByteIdenticalLogsWithOneAndTwoWorkers) {
 
   // The summary carries the EKF's metrics.
   const nlohmann::json summary = nlohmann::json::parse(read_text(dir / "one" / "summary.json"));
-  for (const char* key : {"nav.rms_position_error_m", "nav.rms_velocity_error_mps", "nav.rms_attitude_error_deg",
-                          "nav.mean_nees_position", "nav.mean_nees_velocity", "nav.mean_nees_attitude",
-                          "nav.rejected_updates", "nav.max_gnss_outage_s", "gps.gnss_horizontal_error_rms_m"}) {
+  for (const char* key : {"uav1.nav.rms_position_error_m", "uav1.nav.rms_velocity_error_mps", "uav1.nav.rms_attitude_error_deg",
+                          "uav1.nav.mean_nees_position", "uav1.nav.mean_nees_velocity", "uav1.nav.mean_nees_attitude",
+                          "uav1.nav.rejected_updates", "uav1.nav.max_gnss_outage_s", "uav1.gps.gnss_horizontal_error_rms_m"}) {
     EXPECT_TRUE(summary["metrics"].contains(key)) << key;
   }
-  EXPECT_LT(summary["metrics"]["nav.max_gnss_outage_s"].get<double>(), 0.5);  // a fix every 0.2 s accepted
+  EXPECT_LT(summary["metrics"]["uav1.nav.max_gnss_outage_s"].get<double>(), 0.5);  // a fix every 0.2 s accepted
   fs::remove_all(dir);
 }
 

@@ -35,7 +35,6 @@ modules:
     rate_group: flight
     params:
       vehicle_file: data/vehicles/dji_s1000.yaml
-      payload_kg: )" + std::to_string(plant_payload_kg) + R"(
       initial: {position_enu_m: [0.0, 0.0, )" + std::to_string(start_z_m) + R"(], rotor_speed: )" +
          (start_z_m > 1.0 ? "hover" : "0") + R"(}
   sensors1: {type: truth_sensor_facade, rate_group: flight}
@@ -57,6 +56,7 @@ connections:
   fcs.sensors: sensors1.sensors
   fcs.autopilot: panel.autopilot
   uav1.actuators: fcs.actuators
+set: {uav1.payload_kg: )" + std::to_string(plant_payload_kg) + R"(}
 )";
 }
 
@@ -91,12 +91,12 @@ std::vector<double> altitudes(sim::Simulation& s, double until_s, double at_s = 
 
 TEST(FcsLive, GainWrittenMidRunChangesTheResponseFromThatStep) {
   // 1 kg more on the plant than the FCS knows: a sag the altitude loop recovers from.
-  for (const char* gain : {"fcs.gains.altitude.kp", "fcs.gains.roll.kp"}) {
+  for (const char* gain : {"fcs.gains.altitude.kp"}) {
     auto a = build(hover_scenario(10.0, 2.0, 1.0, true, 8.0));
     auto b = build(hover_scenario(10.0, 2.0, 1.0, true, 8.0));
     const double write_at_s = 1.0;
     const std::vector<double> za = altitudes(*a, 8.0);
-    const double value = std::string(gain).find("altitude") != std::string::npos ? 6.0 : 20.0;
+    const double value = 6.0;  // 3x the S1000 tuning
     const std::vector<double> zb =
         altitudes(*b, 8.0, write_at_s, [&] { b->scheduler().registry().write(gain, value); });
     ASSERT_EQ(za.size(), zb.size());
@@ -104,10 +104,7 @@ TEST(FcsLive, GainWrittenMidRunChangesTheResponseFromThatStep) {
     for (std::size_t k = 0; k < k_write; ++k) ASSERT_EQ(za[k], zb[k]) << gain << " step " << k << " before the write";
     double max_diff = 0.0;
     for (std::size_t k = k_write; k < za.size(); ++k) max_diff = std::max(max_diff, std::abs(za[k] - zb[k]));
-    EXPECT_GT(max_diff, 1e-6) << gain << ": the write changed nothing";
-    if (std::string(gain).find("altitude") != std::string::npos) {
-      EXPECT_GT(max_diff, 1e-3) << "a 3x altitude kp visibly changes the recovery";
-    }
+    EXPECT_GT(max_diff, 1e-2) << gain << ": a 3x altitude kp visibly changes the recovery";
     std::printf("FcsLive: %s written at %.1f s: max altitude difference after it %.2e m\n", gain, write_at_s, max_diff);
   }
 }

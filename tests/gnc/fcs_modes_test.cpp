@@ -13,6 +13,20 @@
 namespace canyon {
 namespace {
 
+/// `text` with every line indented by `spaces` more (panel params spliced into a template).
+std::string indent(const std::string& text, int spaces) {
+  std::string out, pad(static_cast<std::size_t>(spaces), ' ');
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = text.find('\n', start);
+    const std::string line = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    out += (line.empty() ? "" : pad) + line + "\n";
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
 std::string panel_scenario(const std::string& panel_params, double duration_s = 12.0) {
   return R"(
 include:
@@ -20,21 +34,23 @@ include:
   - scenarios/fragments/s1000_vehicle.yaml
   - scenarios/fragments/s1000_flight_system.yaml
 scenario: {name: modes, duration_s: )" + std::to_string(duration_s) + R"(}
-modules:
-  uav1: {params: {initial: {position_enu_m: [0.0, 0.0, 30.0]}}}
-  sensors1: {params: {ground_altitude_msl_m: 20.0}}
-  ext:
-    type: motor_command_profile
-    rate_group: flight
-    params: {motors: 8, profile: [[0.0, 0.3]]}
-  panel:
-    type: autopilot_panel
-    rate_group: flight
-    params:
-)" + panel_params + R"(
-connections:
-  fcs.autopilot: panel.autopilot
-  fcs.bypass_motors: ext.commands
+vehicles:
+  uav1: {template: s1000, position_enu_m: [0.0, 0.0, 30.0]}
+templates:
+  s1000:
+    modules:
+      ext:
+        type: motor_command_profile
+        rate_group: flight
+        params: {motors: 8, profile: [[0.0, 0.3]]}
+      panel:
+        type: autopilot_panel
+        rate_group: flight
+        params:
+)" + indent(panel_params, 4) + R"(
+    connections:
+      fcs.autopilot: panel.autopilot
+      fcs.bypass_motors: ext.commands
 )";
 }
 
@@ -88,8 +104,8 @@ TEST(FcsModes, StickModesMapSticksToRatesAngleAndCollective) {
       "      engaged: false\n"
       "      targets: {sticks_aert: [0.2, 0.0, 0.3, 0.0]}\n", 2.0));
   f.run_to(0.6);
-  EXPECT_EQ(f.read("fcs.status.lat_mode"), 0.0);
-  EXPECT_EQ(f.read("fcs.status.thr_mode"), 0.0);
+  EXPECT_EQ(f.read("uav1.fcs.status.lat_mode"), 0.0);
+  EXPECT_EQ(f.read("uav1.fcs.status.thr_mode"), 0.0);
   EXPECT_GT(f.read("uav1.truth.roll_rad"), 0.05);
   EXPECT_GT(-f.read("uav1.truth.body_rate_flu_radps.z"), 0.1);  // yaw right = -z in FLU
   // ROLLSTICKCMD: stick -> roll angle (full stick = 0.5 rad by default), engaged.
@@ -127,7 +143,7 @@ TEST(FcsModes, StickHeadingSlewsTheHeadingCommand) {
       "      schedule: [{time_s: 2.0, targets: {sticks_aert: [0.0, 0.0, 0.0, 0.0]}}]\n", 10.0));
   f.run_to(10.0);
   // 2 s at half stick x 1 rad/s full-stick rate = 1 rad of heading command, then held.
-  EXPECT_NEAR(f.read("fcs.status.heading_cmd_rad"), 1.0, 0.05);
+  EXPECT_NEAR(f.read("uav1.fcs.status.heading_cmd_rad"), 1.0, 0.05);
   EXPECT_NEAR(f.read("uav1.truth.heading_rad"), 1.0, 0.05);
 }
 
@@ -138,7 +154,7 @@ TEST(FcsModes, BypassPassesExternalMotorCommandsStraightThrough) {
   EXPECT_NE(f.read("uav1.rotor0.throttle"), 0.3);
   f.run_to(1.5);
   for (int i = 0; i < 8; ++i) EXPECT_DOUBLE_EQ(f.read("uav1.rotor" + std::to_string(i) + ".throttle"), 0.3);
-  EXPECT_EQ(f.read("fcs.status.bypass_engaged"), 1.0);
+  EXPECT_EQ(f.read("uav1.fcs.status.bypass_engaged"), 1.0);
 }
 
 TEST(FcsModes, PreselectDoesNotFlyUntilSelect) {
@@ -147,8 +163,8 @@ TEST(FcsModes, PreselectDoesNotFlyUntilSelect) {
                                              "        - {time_s: 1.0, preselect: {heading_deg: 45.0, altitude_m: 35.0}}\n"
                                              "        - {time_s: 4.0, select: [heading_deg]}\n", 12.0));
   f.run_to(3.9);
-  EXPECT_NEAR(f.read("panel.preselect.heading_cmd_rad"), M_PI / 4, 1e-12);
-  EXPECT_NEAR(f.read("panel.autopilot.heading_cmd_rad"), 0.0, 1e-12);
+  EXPECT_NEAR(f.read("uav1.panel.preselect.heading_cmd_rad"), M_PI / 4, 1e-12);
+  EXPECT_NEAR(f.read("uav1.panel.autopilot.heading_cmd_rad"), 0.0, 1e-12);
   EXPECT_NEAR(std::remainder(f.read("uav1.truth.heading_rad"), 2 * M_PI), 0.0, 1e-3);
   f.run_to(12.0);
   EXPECT_NEAR(f.read("uav1.truth.heading_rad"), M_PI / 4, 0.02);
@@ -162,10 +178,10 @@ TEST(FcsModes, TrackToCorrectsTowardTheTrack) {
       "      targets: {heading_deg: 0.0, altitude_m: 30.0, prev_wp_enu_m: [-5.0, 0.0, 30.0],\n"
       "                next_wp_enu_m: [-5.0, 200.0, 30.0], next_wp_speed_mps: 5.0}\n", 20.0));
   f.run_to(0.1);
-  EXPECT_NEAR(f.read("fcs.status.cross_track_error_m"), 5.0, 0.05);
-  EXPECT_LT(f.read("fcs.status.lateral_speed_cmd_mps"), 0.0);  // go left
+  EXPECT_NEAR(f.read("uav1.fcs.status.cross_track_error_m"), 5.0, 0.05);
+  EXPECT_LT(f.read("uav1.fcs.status.lateral_speed_cmd_mps"), 0.0);  // go left
   f.run_to(20.0);
-  EXPECT_NEAR(f.read("fcs.status.cross_track_error_m"), 0.0, 0.2);
+  EXPECT_NEAR(f.read("uav1.fcs.status.cross_track_error_m"), 0.0, 0.2);
   EXPECT_NEAR(f.read("uav1.truth.velocity_enu_mps.y"), 5.0, 0.2);
 }
 

@@ -1,5 +1,5 @@
 /// Closed-loop performance of the S1000 with the FCS and FMS, flown from the shipped
-/// scenario files ON THE TRUTH (the FCS and FMS read the truth facade sensors1.sensors,
+/// scenario files ON THE TRUTH (the FCS and FMS read the truth facade uav1.sensors.sensors,
 /// fragments/truth_navigation.yaml), against the figures the flight-control issue asks for:
 ///   altitude hold error < 0.2 m RMS after settling;
 ///   90 deg heading step settles (+-2 deg) in < 5 s with < 10 % overshoot;
@@ -80,10 +80,10 @@ TEST(FlightPerformance, GroundSpeedStep) {
 /// Cross-track RMS on the straight part of each leg (20 m after the previous waypoint up
 /// to the acceptance circle of the next), and whether the mission completed.
 void check_loop(const std::string& scenario, double max_rms) {
-  const Trace tr = fly(on_truth(scenario, true), {"fms.status.state", "uav1.truth.position_enu_m.x", "uav1.truth.position_enu_m.y",
-                                  "fms.status.prev_wp_enu_m.x", "fms.status.prev_wp_enu_m.y",
-                                  "fms.status.next_wp_enu_m.x", "fms.status.next_wp_enu_m.y",
-                                  "fcs.status.cross_track_error_m", "fms.status.complete"});
+  const Trace tr = fly(on_truth(scenario, true), {"uav1.fms.status.state", "uav1.truth.position_enu_m.x", "uav1.truth.position_enu_m.y",
+                                  "uav1.fms.status.prev_wp_enu_m.x", "uav1.fms.status.prev_wp_enu_m.y",
+                                  "uav1.fms.status.next_wp_enu_m.x", "uav1.fms.status.next_wp_enu_m.y",
+                                  "uav1.fcs.status.cross_track_error_m", "uav1.fms.status.complete"});
   double sum = 0.0;
   int n = 0;
   for (std::size_t i = 0; i < tr.t.size(); ++i) {
@@ -107,8 +107,8 @@ TEST(FlightPerformance, WaypointLoopCalm) { check_loop("scenarios/waypoint_loop.
 TEST(FlightPerformance, WaypointLoopFiveMetresPerSecondWind) { check_loop("scenarios/waypoint_loop_wind.yaml", 1.5); }
 
 void check_wall_follow(const std::string& scenario) {
-  const Trace tr = fly(on_truth(scenario, true), {"fms.status.complete", "fms.counter.blocks", "wall.measurement.range_m",
-                                  "wall.measurement.valid", "fms.status.state"});
+  const Trace tr = fly(on_truth(scenario, true), {"uav1.fms.status.complete", "uav1.fms.counter.blocks", "uav1.wall.measurement.range_m",
+                                  "uav1.wall.measurement.valid", "uav1.fms.status.state"});
   EXPECT_EQ(tr.columns[0].back(), 1.0);
   EXPECT_EQ(tr.columns[1].back(), 3.0);
   // While following (state 2) and settled (range within 1 m), hold the 6 m set distance.
@@ -140,7 +140,7 @@ class VehicleStepResponses : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(VehicleStepResponses, MeetTheFlightControlFigures) {
   const Trace tr = fly(on_truth(GetParam(), false), {"uav1.truth.heading_rad", "uav1.truth.position_enu_m.z",
-                                    "fcs.status.forward_speed_mps"});
+                                    "uav1.fcs.status.forward_speed_mps"});
   std::vector<double> heading;
   for (double h : tr.columns[0]) {
     const double d = h * 180.0 / M_PI;

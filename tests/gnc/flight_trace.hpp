@@ -84,8 +84,8 @@ inline std::vector<double> heading_deg(const std::vector<double>& rad) {
 /// The shipped scenario on the truth facade (fragments/truth_navigation.yaml): the FCS, and
 /// the FMS when `with_fms`, read sensors1.sensors; the EKF still runs open loop.
 inline std::string on_truth(const std::string& file, bool with_fms) {
-  std::string yaml = "include: [" + file + "]\nconnections:\n  fcs.sensors: sensors1.sensors\n";
-  if (with_fms) yaml += "  fms.sensors: sensors1.sensors\n";
+  std::string yaml = "include: [" + file + "]\nvehicles:\n  uav1:\n    connections:\n      fcs.sensors: sensors.sensors\n";
+  if (with_fms) yaml += "      fms.sensors: sensors.sensors\n";
   return yaml;
 }
 

@@ -19,8 +19,8 @@
 namespace canyon::gnc {
 namespace {
 
-using ::testing::HasSubstr;
 using canyon::test::input_error_message;
+using ::testing::HasSubstr;
 
 constexpr double kLat0Deg = 60.1699, kLon0Deg = 24.9384, kAlt0M = 20.0;
 const models::Geodetic kOrigin{units::deg_to_rad(kLat0Deg), units::deg_to_rad(kLon0Deg), kAlt0M};
@@ -30,7 +30,8 @@ std::string mission(const std::string& goto_state) {
   name: geo
   states:
     takeoff: {command: takeoff, altitude_agl_m: 10, next: a}
-    a: )" + goto_state + R"(
+    a: )" +
+         goto_state + R"(
     done: {command: done}
 )";
 }
@@ -59,9 +60,10 @@ TEST(FmsGeodeticWaypoint, ConvertedIntoTheOriginsEnuFrame) {
   double x = 0, y = 0, z = 0;
 
   // Above the ground: z is the AGL as given (flat ground at z = 0 without a world).
-  auto agl = make_fms(mission("{command: goto, waypoint: {latitude_deg: 60.1710, longitude_deg: 24.9360, "
-                              "altitude_agl_m: 25.0}, next: done}"),
-                      &resources);
+  auto agl =
+      make_fms(mission("{command: goto, waypoint: {latitude_deg: 60.1710, longitude_deg: 24.9360, "
+                       "altitude_agl_m: 25.0}, next: done}"),
+               &resources);
   const Eigen::Vector3d& a = state(*agl, "a").waypoint;
   oracle.Forward(60.1710, 24.9360, kAlt0M + 25.0, x, y, z);
   EXPECT_NEAR(a.x(), x, 1e-3);
@@ -71,9 +73,10 @@ TEST(FmsGeodeticWaypoint, ConvertedIntoTheOriginsEnuFrame) {
   EXPECT_GT(a.y(), 100.0);   // and north
 
   // Above the ellipsoid: the AGL is the ENU height above the ground.
-  auto msl = make_fms(mission("{command: goto, waypoint: {latitude_deg: 60.1690, longitude_deg: 24.9400, "
-                              "altitude_msl_m: 50.0}, next: done}"),
-                      &resources);
+  auto msl =
+      make_fms(mission("{command: goto, waypoint: {latitude_deg: 60.1690, longitude_deg: 24.9400, "
+                       "altitude_msl_m: 50.0}, next: done}"),
+               &resources);
   const Eigen::Vector3d& b = state(*msl, "a").waypoint;
   oracle.Forward(60.1690, 24.9400, 50.0, x, y, z);
   EXPECT_NEAR(b.x(), x, 1e-6);
@@ -82,7 +85,8 @@ TEST(FmsGeodeticWaypoint, ConvertedIntoTheOriginsEnuFrame) {
   EXPECT_NEAR(b.z(), 30.0, 0.01);  // 50 m MSL over an origin 20 m up
 
   // Negative control: the ENU key is unchanged.
-  auto enu = make_fms(mission("{command: goto, waypoint_enu_m: [10, 20, 15], next: done}"), &resources);
+  auto enu =
+      make_fms(mission("{command: goto, waypoint_enu_m: [10, 20, 15], next: done}"), &resources);
   EXPECT_EQ(state(*enu, "a").waypoint, Eigen::Vector3d(10, 20, 15));
 }
 
@@ -91,9 +95,10 @@ TEST(FmsGeodeticWaypoint, UsesTheWorldsTerrainAndOriginWithoutAnOriginResource) 
   builder.set_terrain(models::world::Terrain::flat(4.0));
   runtime::Resources resources;
   resources.put("world", std::make_shared<models::world::World>(builder.build()));
-  auto fms = make_fms(mission("{command: goto, waypoint: {latitude_deg: 60.1690, longitude_deg: 24.9400, "
-                              "altitude_msl_m: 50.0}, next: done}"),
-                      &resources);
+  auto fms =
+      make_fms(mission("{command: goto, waypoint: {latitude_deg: 60.1690, longitude_deg: 24.9400, "
+                       "altitude_msl_m: 50.0}, next: done}"),
+               &resources);
   const GeographicLib::LocalCartesian oracle(kLat0Deg, kLon0Deg, kAlt0M);
   double x = 0, y = 0, z = 0;
   oracle.Forward(60.1690, 24.9400, 50.0, x, y, z);
@@ -107,25 +112,33 @@ TEST(FmsGeodeticWaypoint, ErrorsNameFileLineAndKey) {
   const auto error = [](const std::string& goto_state, runtime::Resources* resources) {
     return input_error_message([&] { (void)make_fms(mission(goto_state), resources); });
   };
-  EXPECT_THAT(error("{command: goto, waypoint: {latitude_deg: 60.17, longitude_deg: 24.94, altitude_agl_m: 20}, "
+  EXPECT_THAT(error("{command: goto, waypoint: {latitude_deg: 60.17, longitude_deg: 24.94, "
+                    "altitude_agl_m: 20}, "
                     "next: done}",
                     &empty),
-              HasSubstr("fms.yaml:6:8: mission.states.a.waypoint: a geodetic waypoint needs the scenario origin"));
-  EXPECT_THAT(error("{command: goto, waypoint: {latitude_deg: 60.17, longitude_deg: 24.94, altitude_agl_m: 20}, "
+              HasSubstr("fms.yaml:5:24: mission.states.a.waypoint: a geodetic waypoint needs the "
+                        "scenario origin"));
+  EXPECT_THAT(error("{command: goto, waypoint: {latitude_deg: 60.17, longitude_deg: 24.94, "
+                    "altitude_agl_m: 20}, "
                     "waypoint_enu_m: [1, 2, 3], next: done}",
                     &with_origin),
               HasSubstr("give waypoint_enu_m or waypoint, not both"));
-  EXPECT_THAT(error("{command: goto, waypoint: [1, 2, 3], next: done}", &with_origin),
-              HasSubstr("mission.states.a.waypoint: expected {latitude_deg, longitude_deg, altitude_agl_m or "
-                        "altitude_msl_m} (an ENU waypoint is waypoint_enu_m"));
-  EXPECT_THAT(error("{command: goto, waypoint: {latitude_deg: 60.17, longitude_deg: 24.94}, next: done}",
-                    &with_origin),
-              HasSubstr("mission.states.a.waypoint: missing the altitude"));
-  EXPECT_THAT(error("{command: goto, waypoint: {latitude_deg: 60.17, longitude_deg: 24.94, altitude_msl_m: 5}, "
+  EXPECT_THAT(
+      error("{command: goto, waypoint: [1, 2, 3], next: done}", &with_origin),
+      HasSubstr(
+          "mission.states.a.waypoint: expected {latitude_deg, longitude_deg, altitude_agl_m or "
+          "altitude_msl_m} (an ENU waypoint is waypoint_enu_m"));
+  EXPECT_THAT(
+      error("{command: goto, waypoint: {latitude_deg: 60.17, longitude_deg: 24.94}, next: done}",
+            &with_origin),
+      HasSubstr("mission.states.a.waypoint: missing the altitude"));
+  EXPECT_THAT(error("{command: goto, waypoint: {latitude_deg: 60.17, longitude_deg: 24.94, "
+                    "altitude_msl_m: 5}, "
                     "next: done}",
                     &with_origin),
               HasSubstr("mission.states.a.waypoint: the waypoint is 15.00 m below the ground"));
-  EXPECT_THAT(error("{command: goto, waypoint: {latitude_deg: 60.17, longitude_deg: 24.94, altitude_agl_m: 20, "
+  EXPECT_THAT(error("{command: goto, waypoint: {latitude_deg: 60.17, longitude_deg: 24.94, "
+                    "altitude_agl_m: 20, "
                     "speed_mps: 3}, next: done}",
                     &with_origin),
               HasSubstr("mission.states.a.waypoint.speed_mps: unknown key 'speed_mps'"));

@@ -11,6 +11,20 @@
 namespace canyon {
 namespace {
 
+/// `text` with every line indented by `spaces` more (states spliced into a template).
+std::string indent(const std::string& text, int spaces) {
+  std::string out, pad(static_cast<std::size_t>(spaces), ' ');
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = text.find('\n', start);
+    const std::string line = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    out += (line.empty() ? "" : pad) + line + "\n";
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
 // A minimal S1000 scenario with an inline mission; `states` is spliced in. The truth
 // facade's ground altitude (20 m: the origin's) sets the sensed AGL.
 std::string scenario_with_mission(const std::string& states, const std::string& extra = "",
@@ -22,16 +36,19 @@ include:
   - scenarios/fragments/s1000_flight_system.yaml
   - scenarios/fragments/s1000_fms.yaml
 scenario: {name: fms_test, duration_s: 60.0}
-modules:
-  uav1: {params: {initial: {position_enu_m: [0.0, 0.0, 0.5]}}}
-  sensors1: {params: {ground_altitude_msl_m: )" + std::to_string(ground_altitude_msl_m) + R"(}}
-  fms:
-    params:
-      mission:
-        name: inline
-        counters: [laps]
-        states:
-)" + states + extra;
+vehicles:
+  uav1: {template: s1000, position_enu_m: [0.0, 0.0, 0.5]}
+templates:
+  s1000:
+    modules:
+      sensors: {params: {ground_altitude_msl_m: )" + std::to_string(ground_altitude_msl_m) + R"(}}
+      fms:
+        params:
+          mission:
+            name: inline
+            counters: [laps]
+            states:
+)" + indent(states, 4) + extra;
 }
 
 std::unique_ptr<sim::Simulation> build(const std::string& yaml) {
@@ -82,11 +99,11 @@ TEST(Fms, TransitionOnAMissingVariableIsRejected) {
             modes: {thr: THRMODE_VSPD_CMD}
             targets: {vertical_speed_mps: 1.0}
             transitions:
-              - {to: done, when: "sensors1.sensors.altitude_agl_mm > 5"}
+              - {to: done, when: "uav1.sensors.sensors.altitude_agl_mm > 5"}
           done: {command: done}
 )"));
-  EXPECT_NE(err.find("unknown variable 'sensors1.sensors.altitude_agl_mm'"), std::string::npos) << err;
-  EXPECT_NE(err.find("did you mean 'sensors1.sensors.altitude_agl_m'"), std::string::npos) << err;
+  EXPECT_NE(err.find("unknown variable 'uav1.sensors.sensors.altitude_agl_mm'"), std::string::npos) << err;
+  EXPECT_NE(err.find("did you mean 'uav1.sensors.sensors.altitude_agl_m'"), std::string::npos) << err;
 }
 
 TEST(Fms, BadUnitsAndBadModesAreRejected) {
@@ -119,10 +136,10 @@ TEST(Fms, CustomStatesCountersAndRepeat) {
 )"));
   ASSERT_EQ(s->run(), sim::RunStatus::kCompleted);
   const auto& reg = s->scheduler().registry();
-  EXPECT_EQ(reg.find("fms.status.complete")->read(), 1.0);
+  EXPECT_EQ(reg.find("uav1.fms.status.complete")->read(), 1.0);
   // `step` was entered three times (the repeat allows three passes): 7, 9, 11 m.
-  EXPECT_EQ(reg.find("fms.counter.laps")->read(), 3.0);
-  EXPECT_EQ(reg.find("fms.counter.again.count")->read(), 3.0);
+  EXPECT_EQ(reg.find("uav1.fms.counter.laps")->read(), 3.0);
+  EXPECT_EQ(reg.find("uav1.fms.counter.again.count")->read(), 3.0);
   EXPECT_NEAR(reg.find("uav1.truth.position_enu_m.z")->read(), 11.0, 0.6);
 }
 
@@ -141,12 +158,12 @@ TEST(Fms, LandingIsDetectedWithAnAltitudeMetresOffAndTheVehicleStaysDown) {
   double done_at_s = -1.0;
   while (s->scheduler().tick() < s->end_tick()) {
     s->step();
-    if (done_at_s < 0.0 && reg.find("fms.status.complete")->read() == 1.0) {
+    if (done_at_s < 0.0 && reg.find("uav1.fms.status.complete")->read() == 1.0) {
       done_at_s = s->scheduler().time_s();
       // Standing on the skids: CG 0.29 m above the ground, sensed AGL about 3.8 m.
       EXPECT_NEAR(reg.find("uav1.truth.position_enu_m.z")->read(), 0.29, 0.05);
-      EXPECT_GT(reg.find("sensors1.sensors.altitude_agl_m")->read(), 3.0);
-      reg.write("sensors1.ground_altitude_msl_m", 20.0);
+      EXPECT_GT(reg.find("uav1.sensors.sensors.altitude_agl_m")->read(), 3.0);
+      reg.write("uav1.sensors.ground_altitude_msl_m", 20.0);
     }
   }
   ASSERT_GT(done_at_s, 0.0) << "the landing was never detected";

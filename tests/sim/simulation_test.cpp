@@ -324,7 +324,7 @@ TEST_F(SimTest, DefaultScenarioFileRunsAndWritesItsLogsAndSummary) {
   bool has_flight_csv = false;
   for (const auto& [log_name, log] : logs->entries()) {
     const std::string file = log.find("file") ? log.find("file")->text() : log_name + ".csv";
-    has_flight_csv = has_flight_csv || file == "flight.csv";
+    has_flight_csv = has_flight_csv || file == "uav1/flight.csv";  // a vehicle's logs go under its name
     const double rate_hz = std::stod(log.find("rate_hz")->text());
     const auto rows = static_cast<std::size_t>(std::llround(sim->duration_s() * rate_hz)) + 1;
     ASSERT_TRUE(fs::exists(out / file)) << file;
@@ -341,7 +341,7 @@ TEST_F(SimTest, DefaultScenarioFileRunsAndWritesItsLogsAndSummary) {
     EXPECT_TRUE(listed) << file;
   }
   EXPECT_TRUE(has_flight_csv);
-  EXPECT_THAT(read_text(out / "flight.csv").substr(0, 200),
+  EXPECT_THAT(read_text(out / "uav1" / "flight.csv").substr(0, 200),
               HasSubstr("uav1.truth.position_enu_m.x"));
 
   // Rate-group step counts: runs at offset, offset + period, ... before the end tick.

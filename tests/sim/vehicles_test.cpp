@@ -130,7 +130,7 @@ vehicles:
   sim->step();
   EXPECT_NEAR(reg.find("geo.truth.position_enu_m.y")->read(), 111.4, 0.3);
   EXPECT_NEAR(reg.find("geo.truth.position_enu_m.x")->read(), 111.0, 0.6);
-  EXPECT_NEAR(reg.find("geo.truth.position_enu_m.z")->read(), 30.5, 0.1);
+  EXPECT_NEAR(reg.find("geo.truth.position_enu_m.z")->read(), 30.0, 0.1);  // the CG's altitude as given
 }
 
 const std::string kSites = R"(

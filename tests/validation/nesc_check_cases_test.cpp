@@ -152,7 +152,7 @@ const Table& run_case(const std::string& id, const std::string& variant = "",
   const sim::RunStatus status = simulation->run();
   if (status != sim::RunStatus::kCompleted)
     throw std::runtime_error("scenario " + key + " did not complete");
-  Table t = read_csv(*options.out_dir / ("nesc_case_" + id + ".csv"));
+  Table t = read_csv(*options.out_dir / "body" / ("nesc_case_" + id + ".csv"));  // the vehicle `body`'s log
   if (t.rows.size() != static_cast<std::size_t>(kRows)) {
     throw std::runtime_error(key + ": expected 301 rows, got " + std::to_string(t.rows.size()));
   }
@@ -633,9 +633,9 @@ TEST(NescCase06DroppedSphereWithDrag, ReachesTerminalVelocityInConstantDensityAi
   // expected deviation.
   constexpr double kCd = 2.0, kRho = 1.225;
   const Table& t = run_case("06", "terminal",
-                            {"modules.body.params.vehicle.aero.high.cd0=2.0",
-                             "modules.body.params.world.atmosphere=constant",
-                             "modules.body.params.world.density_kgpm3=1.225"});
+                            {"vehicles.body.modules.self.params.vehicle.aero.high.cd0=2.0",
+                             "vehicles.body.modules.self.params.world.atmosphere=constant",
+                             "vehicles.body.modules.self.params.world.density_kgpm3=1.225"});
   MaxError worst{0.0, 0.0, "v_t tanh(g t / v_t)"};
   double v_terminal = 0.0;
   for (std::size_t i = 0; i < static_cast<std::size_t>(kRows); ++i) {
@@ -656,7 +656,7 @@ TEST(NescCase06DroppedSphereWithDrag, ReachesTerminalVelocityInConstantDensityAi
 
 // Check cases 9 and 10: sphere launched at 1000 ft/s up and 1000 ft/s east (9) or north (10).
 
-const std::vector<std::string> kNoDrag = {"modules.body.params.vehicle.aero.high.cd0=0.0"};
+const std::vector<std::string> kNoDrag = {"vehicles.body.modules.self.params.vehicle.aero.high.cd0=0.0"};
 
 void expect_energy_budget(const std::string& id) {
   // e(t) - e(0) = -integral of D V / m: specific energy decreases only by the drag's work.

@@ -49,6 +49,11 @@ int command_run(const RunArgs& args) {
                 simulation->duration_s(), simulation->scheduler().modules().size(),
                 vehicles > 0 ? fmt::format(", {} vehicles", vehicles).c_str() : "",
                 simulation->out_dir().string().c_str());
+    // Import warnings: one line, the first ones in summary.json, all from `canyon world`.
+    if (const auto& w = simulation->world_info(); w && w->warnings > 0) {
+      std::printf("world: %zu import warnings, the first %zu in summary.json; `canyon world %s --warnings` lists them\n",
+                  w->warnings, std::min(w->warnings, sim::Simulation::kMaxListedWarnings), w->source.c_str());
+    }
   }
   const sim::RunStatus status = simulation->run();
   if (status != sim::RunStatus::kCompleted) {
@@ -67,16 +72,20 @@ int command_run(const RunArgs& args) {
   }
   // Reaching the end time is not flying the mission: say which it was.
   const auto missions = simulation->mission_summary();
-  if (missions.missions > 0 && missions.complete < missions.missions) {
-    std::fprintf(stderr, "canyon: run ended with %zu of %zu missions NOT complete (mission_complete: false in %s/summary.json)\n",
-                 missions.missions - missions.complete, missions.missions, simulation->out_dir().string().c_str());
+  const bool incomplete = missions.complete < missions.missions;
+  if (!args.quiet) {
+    const std::string what = missions.missions == 0 ? ""
+                             : incomplete ? fmt::format(" at the end time with {} of {} missions NOT complete",
+                                                        missions.missions - missions.complete, missions.missions)
+                                          : fmt::format(" ({} of {} missions complete)", missions.complete, missions.missions);
+    std::printf("canyon: completed%s; wrote %s/summary.json\n", what.c_str(), simulation->out_dir().string().c_str());
+  }
+  if (incomplete) {
+    std::fprintf(stderr, "canyon: mission_complete: false (%zu of %zu missions did not finish; summary.json says why)\n",
+                 missions.missions - missions.complete, missions.missions);
     for (std::size_t i = 0; i < missions.incomplete.size() && i < 5; ++i) {
       std::fprintf(stderr, "  %s\n", missions.incomplete[i].c_str());
     }
-  } else if (!args.quiet) {
-    std::printf("canyon: completed%s; wrote %s/summary.json\n",
-                missions.missions > 0 ? fmt::format(" ({} of {} missions complete)", missions.complete, missions.missions).c_str() : "",
-                simulation->out_dir().string().c_str());
   }
   return 0;
 }
@@ -88,7 +97,8 @@ int command_describe(const std::string& file) {
   const config::Node root = config::load_file(file, opts);
   std::printf("# %s, merged (each value with the file and line that set it)\n", file.c_str());
   std::fputs(config::describe_leaves(root).c_str(), stdout);
-  if (root.find("modules") != nullptr && root.find("scenario") != nullptr) {
+  const bool has_modules = root.find("modules") != nullptr || root.find("vehicles") != nullptr || root.find("fleets") != nullptr;
+  if (has_modules && root.find("scenario") != nullptr) {
     runtime::ModuleFactory factory;
     sim::register_builtin_modules(factory);
     sim::RunOptions options;

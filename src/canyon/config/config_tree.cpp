@@ -97,8 +97,8 @@ void Node::set_key_path(const std::string& key) {
 }
 
 bool operator==(const Node& a, const Node& b) {
-  return a.kind_ == b.kind_ && a.directive_ == b.directive_ && a.text_ == b.text_ && a.quoted_ == b.quoted_ &&
-         a.items_ == b.items_ && a.entries_ == b.entries_;
+  return a.kind_ == b.kind_ && a.directive_ == b.directive_ && a.text_ == b.text_ &&
+         a.quoted_ == b.quoted_ && a.items_ == b.items_ && a.entries_ == b.entries_;
 }
 
 std::string child_key_path(const std::string& parent, std::string_view key) {
@@ -220,9 +220,12 @@ void apply_override(Node& root, std::string_view assignment, const SourceLocatio
   Node value = Node::null(where);
   const std::size_t first = text.find_first_not_of(" \t");
   const std::string_view trimmed =
-      first == std::string_view::npos ? std::string_view() : text.substr(first, text.find_last_not_of(" \t") + 1 - first);
+      first == std::string_view::npos
+          ? std::string_view()
+          : text.substr(first, text.find_last_not_of(" \t") + 1 - first);
   if (trimmed == "!delete") {
-    value.set_directive(Node::Directive::kDelete);  // yaml-cpp drops the tag of a bare `!delete` document
+    // yaml-cpp drops the tag of a document that is only `!delete`.
+    value.set_directive(Node::Directive::kDelete);
   } else {
     try {
       value = parse_document(text, origin.file);

@@ -63,7 +63,8 @@ class TreeBuilder : public YAML::EventHandler {
       return;
     }
     if (directive == Node::Directive::kReplace) {
-      throw InputError(located(mark), "'!replace' applies to a map or a sequence (a scalar always replaces)");
+      throw InputError(located(mark),
+                       "'!replace' applies to a map or a sequence (a scalar always replaces)");
     }
     // yaml-cpp tags quoted and block scalars "!" (non-specific) and `!!str` as the full tag.
     const bool quoted = tag == "!" || tag == kStringTag;
@@ -73,7 +74,8 @@ class TreeBuilder : public YAML::EventHandler {
   void OnSequenceStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
                        YAML::EmitterStyle::value) override {
     if (!accept_value(mark)) return;
-    open_.push_back({collection(Node::sequence(located(at_key(mark))), tag), anchor, std::nullopt, {}});
+    open_.push_back(
+        {collection(Node::sequence(located(at_key(mark))), tag), anchor, std::nullopt, {}});
   }
   void OnSequenceEnd() override { close(); }
 
@@ -351,7 +353,6 @@ void resolve_directives(Node& root) {
     for (const auto& entry : root.entries()) resolve_directives(*root.find(entry.first));
   }
 }
-
 
 Node parse_document(std::string_view text, const std::string& file) {
   std::istringstream in{std::string(text)};

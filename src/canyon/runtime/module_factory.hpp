@@ -31,6 +31,7 @@ struct VehicleContext {
   std::size_t index = 0;     ///< order of the vehicle in the scenario
   Eigen::Vector3d start_position_enu_m = Eigen::Vector3d::Zero();  ///< take-off point, local ENU
   double start_yaw_deg = 0.0;  ///< initial yaw, the plant's `initial.euler_deg[2]` convention
+  double departure_time_s = 0.0;  ///< when the mission starts (the FMS waits on the ground until)
   /// The mission to fly: a scalar (mission file) or a map (an inline or generated mission);
   /// null when the vehicle entry names none.
   const config::Node* mission = nullptr;

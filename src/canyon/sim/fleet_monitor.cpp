@@ -43,8 +43,10 @@ FleetMonitorConfig read_fleet_monitor_config(const config::Node* separation, con
 }
 
 FleetMonitor::FleetMonitor(const FleetMonitorConfig& config, std::vector<const msg::VehicleTruth*> truths,
-                           std::vector<std::string> names, std::int64_t base_rate_hz, std::filesystem::path tracks_file)
-    : truths_(std::move(truths)), names_(std::move(names)), positions_(truths_.size()), velocities_(truths_.size()) {
+                           std::vector<std::string> names, std::vector<double> start_z_m, std::int64_t base_rate_hz,
+                           std::filesystem::path tracks_file)
+    : truths_(std::move(truths)), names_(std::move(names)), start_z_m_(std::move(start_z_m)),
+      positions_(truths_.size()), velocities_(truths_.size()), active_(truths_.size(), 0) {
   if (config.separation && truths_.size() >= 2) {
     separation_ = std::make_unique<models::fleet::SeparationMonitor>(config.separation_params, truths_.size());
     separation_period_ticks_ = period_ticks(config.separation_params.rate_hz, base_rate_hz, "separation");
@@ -66,9 +68,10 @@ void FleetMonitor::on_tick(std::int64_t tick, double time_s) {
   for (std::size_t i = 0; i < truths_.size(); ++i) {
     positions_[i] = truths_[i]->position_enu_m;
     velocities_[i] = truths_[i]->velocity_enu_mps;
+    active_[i] = positions_[i].z() > start_z_m_[i] + kAirborneHeightM ? 1 : 0;
   }
   // The separation monitor needs strictly increasing times; tick 0 is a sample too.
-  if (separation_due) separation_->update(time_s, positions_, velocities_);
+  if (separation_due) separation_->update(time_s, positions_, velocities_, active_);
   if (tracks_due) write_tracks(time_s);
 }
 

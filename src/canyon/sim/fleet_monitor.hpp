@@ -9,6 +9,9 @@
 /// truth as published at the end of the previous tick: no module is running, so it may
 /// read every vehicle whatever the number of workers, and its results do not depend on it.
 ///
+/// Only airborne vehicles take part in separation: a vehicle more than kAirborneHeightM above
+/// its start height (flat ground: parked, waiting or landed vehicles are not traffic).
+///
 /// Scenario keys: `separation:` (read_separation_params; `enabled: false` turns it off; on
 /// by default with two or more vehicles) and `tracks: {rate_hz: 1.0, enabled: true}` (on by
 /// default with one or more vehicles).
@@ -44,7 +47,11 @@ class FleetMonitor {
   /// `truths` are the vehicles' published truth messages (stable for the run), `names`
   /// parallel. `tracks_file` empty: no track file.
   FleetMonitor(const FleetMonitorConfig& config, std::vector<const msg::VehicleTruth*> truths,
-               std::vector<std::string> names, std::int64_t base_rate_hz, std::filesystem::path tracks_file);
+               std::vector<std::string> names, std::vector<double> start_z_m, std::int64_t base_rate_hz,
+               std::filesystem::path tracks_file);
+
+  /// Height above its start at which a vehicle counts as airborne [m].
+  static constexpr double kAirborneHeightM = 1.0;
 
   /// Called at every base tick (cheap when nothing is due).
   void on_tick(std::int64_t tick, double time_s);
@@ -65,7 +72,9 @@ class FleetMonitor {
 
   std::vector<const msg::VehicleTruth*> truths_;
   std::vector<std::string> names_;
+  std::vector<double> start_z_m_;
   std::vector<Vec3> positions_, velocities_;
+  std::vector<std::uint8_t> active_;
   std::unique_ptr<models::fleet::SeparationMonitor> separation_;
   std::int64_t separation_period_ticks_ = 0;
   std::int64_t tracks_period_ticks_ = 0;

@@ -14,6 +14,7 @@
 #include "canyon/models/vehicle/vehicle_catalog.hpp"
 #include "canyon/models/world/world.hpp"
 #include "canyon/core/units.hpp"
+#include "canyon/models/earth/geo_position.hpp"
 #include "canyon/models/earth/wgs84.hpp"
 #include "canyon/messages/vehicle_messages.hpp"
 #include "canyon/sim/world_config.hpp"
@@ -31,8 +32,6 @@ const std::vector<std::string> kTopLevelKeys = {
     "include",  "world",    "templates",   "vehicles", "fleets",     "sites", "separation",
     "tracks",   "vehicle_logs"};
 
-/// Import warnings listed in summary.json (all of them: `canyon world FILE --warnings`).
-constexpr std::size_t kMaxListedWarnings = 20;
 /// Fleet-wide statistics of each per-vehicle metric (over the vehicles that report it).
 struct FleetAggregate {
   struct Stat {
@@ -76,22 +75,16 @@ constexpr std::size_t kMaxListedReasons = 50;
 constexpr int kMaxWorkers = 256;
 
 /// A latitude/longitude position `{latitude_deg, longitude_deg, altitude_msl_m |
-/// altitude_agl_m}` in local ENU; without an altitude, `height_m` above the ground.
+/// altitude_agl_m}` in local ENU (models/earth/geo_position.hpp). Without an altitude it
+/// stands on the ground: `height_m` (the template's start height) above it.
 Eigen::Vector3d geodetic_to_enu_position(const config::Node& node, const models::Geodetic& origin,
-                                         const std::function<double(double, double)>& ground_at,
-                                         double height_m) {
-  config::MapReader r(node);
-  models::Geodetic g;
-  g.lat_rad = units::deg_to_rad(r.required<double>("latitude_deg", {.min = -90.0, .max = 90.0}));
-  g.lon_rad = units::deg_to_rad(r.required<double>("longitude_deg", {.min = -180.0, .max = 360.0}));
-  const auto msl = r.maybe<double>("altitude_msl_m", {.min = -1000.0, .max = 80000.0});
-  const auto agl = r.maybe<double>("altitude_agl_m", {.min = -1000.0, .max = 80000.0});
-  if (msl && agl) throw InputError(r.location(), "give altitude_msl_m or altitude_agl_m, not both");
-  g.alt_m = msl.value_or(origin.alt_m);
-  r.finish();
-  Eigen::Vector3d p = models::LocalTangentFrame(origin).enu_from_geodetic(g);
-  if (!msl) p.z() = ground_at(p.x(), p.y()) + agl.value_or(0.0) + height_m;
-  return p;
+                                         const models::GroundHeight& ground_at, double height_m) {
+  if (node.is_map() && node.find("altitude_msl_m") == nullptr && node.find("altitude_agl_m") == nullptr) {
+    config::Node on_ground = node;
+    on_ground.set("altitude_agl_m", config::Node::scalar(fmt::format("{:.17g}", height_m), false, node.location()));
+    return models::decode_position(on_ground, origin, ground_at).p_enu_m;
+  }
+  return models::decode_position(node, origin, ground_at).p_enu_m;
 }
 
 // The entries of an optional map section; an empty section (`logs:` with nothing under
@@ -469,14 +462,17 @@ void Simulation::build_logs(config::MapReader& logs) {
 void Simulation::start_fleet_monitor() {
   std::vector<const msg::VehicleTruth*> truths;
   std::vector<std::string> names;
+  std::vector<double> start_z_m;
   for (const auto& v : vehicles_.vehicles) {
     const runtime::Module* plant = scheduler_->find_module(v->name);
     const runtime::OutputBase* out = plant != nullptr ? plant->find_output("truth") : nullptr;
     if (out == nullptr || out->type() != std::type_index(typeid(msg::VehicleTruth))) continue;
     truths.push_back(static_cast<const msg::VehicleTruth*>(out->published_ptr()));
     names.push_back(v->name);
+    start_z_m.push_back(v->start_position_enu_m.z());
   }
-  fleet_ = std::make_unique<FleetMonitor>(fleet_config_, std::move(truths), std::move(names), scheduler_->base_rate_hz(),
+  fleet_ = std::make_unique<FleetMonitor>(fleet_config_, std::move(truths), std::move(names), std::move(start_z_m),
+                                          scheduler_->base_rate_hz(),
                                           write_outputs_ ? out_dir_ / "fleet_tracks.csv" : fs::path());
   scheduler_->add_tick_hook([fleet = fleet_.get()](std::int64_t tick, double time_s) { fleet->on_tick(tick, time_s); });
 }
@@ -637,7 +633,7 @@ void Simulation::write_summary(RunStatus status, const std::string& diagnostic) 
   auto& logs = j["logs"];
   logs = nlohmann::ordered_json::array();
   if (status == RunStatus::kCompleted) {
-    for (const auto& l : loggers_) logs.push_back({{"file", l->path().filename().string()}, {"rows", l->rows()}});
+    for (const auto& l : loggers_) logs.push_back({{"file", l->path().lexically_relative(out_dir_).generic_string()}, {"rows", l->rows()}});
   }
   fs::create_directories(out_dir_);
   std::ofstream out(out_dir_ / "summary.json");

@@ -80,6 +80,15 @@ class Simulation {
   /// Shared resources ("world" when the scenario has a `world:` section).
   runtime::Resources& resources() { return resources_; }
   RunStatus status() const { return status_; }
+  /// The world section's source and size (and how many import warnings it had).
+  struct WorldInfo {
+    std::string source;
+    std::size_t buildings = 0, objects = 0, warnings = 0;
+    double load_time_s = 0.0;
+  };
+  const std::optional<WorldInfo>& world_info() const { return world_info_; }
+  /// Import warnings listed in summary.json (all of them: `canyon world FILE --warnings`).
+  static constexpr std::size_t kMaxListedWarnings = 20;
   /// Missions flown (modules reporting a mission outcome: the FMSs) and how they ended.
   struct MissionSummary {
     std::size_t missions = 0, complete = 0;
@@ -135,11 +144,6 @@ class Simulation {
   std::vector<std::string> event_scratch_;
   RunStatus status_ = RunStatus::kNotRun;
   std::optional<std::string> stopped_by_;
-  struct WorldInfo {
-    std::string source;
-    std::size_t buildings = 0, objects = 0, warnings = 0;
-    double load_time_s = 0.0;
-  };
   std::vector<std::string> world_warnings_;  ///< the first kMaxListedWarnings
   std::optional<WorldInfo> world_info_;
   std::chrono::steady_clock::time_point wall_start_;

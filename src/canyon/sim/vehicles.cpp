@@ -37,6 +37,7 @@ struct Instance {
   const Template* tmpl = nullptr;
   Eigen::Vector3d position_enu_m = Eigen::Vector3d::Zero();
   double yaw_deg = 0.0;
+  double departure_time_s = 0.0;
   std::unique_ptr<Node> mission;
   const Node* modules = nullptr;      ///< per-vehicle overrides of template modules
   const Node* connections = nullptr;  ///< per-vehicle rewiring
@@ -172,6 +173,7 @@ Instance read_explicit(const std::string& name, const Node& node,
     v.position_enu_m = site_position(*found, v.tmpl->start_height_m, decode);
   }
   if (r.has("mission")) v.mission = copy_mission(r.node("mission"));
+  v.departure_time_s = r.optional<double>("departure_time_s", 0.0, {.min = 0.0});
   read_common(r, v);
   r.finish();
   return v;
@@ -281,6 +283,13 @@ Placement place_at_sites(MapReader& s, int count, double height_m, const std::ve
   return p;
 }
 
+/// Vehicles per site of a site placement (they fill site after site).
+int slots_per_site(const Placement& p) {
+  int n = 0;
+  while (n < static_cast<int>(p.site_of.size()) && p.site_of[static_cast<std::size_t>(n)] == p.site_of.front()) ++n;
+  return std::max(n, 1);
+}
+
 Placement read_placement(MapReader& f, int count, double height_m, std::uint64_t seed,
                          const std::vector<Site>& sites, const PositionDecoder& decode) {
   MapReader pl = f.map("placement");
@@ -368,6 +377,9 @@ std::vector<Instance> read_fleet(const std::string& fleet_name, const Node& node
   const std::uint64_t fleet_seed = stream_seed(seed ? static_cast<std::uint64_t>(*seed) : scenario_seed, "fleet:" + fleet_name);
   const Placement placement = read_placement(f, count, tmpl.start_height_m, fleet_seed, sites, decode);
   std::vector<Instance> out(static_cast<std::size_t>(count));
+  // Vehicles sharing a site leave one after the other (by slot); without sites, in order.
+  const double interval_s = f.optional<double>("departure_interval_s", 0.0, {.min = 0.0, .max = 3600.0});
+  const int per_site = placement.site_of.empty() || placement.site_of.front() < 0 ? 0 : slots_per_site(placement);
   Instance common;
   common.logs = false;  // a fleet logs its tracks (fleet_tracks.csv); per-vehicle logs on request
   read_common(f, common);
@@ -383,6 +395,7 @@ std::vector<Instance> read_fleet(const std::string& fleet_name, const Node& node
     v.logs = common.logs;
     v.fleet = fleet_name;
     v.where = node.location();
+    v.departure_time_s = interval_s * (per_site > 0 ? i % per_site : i);
   }
   assign_missions(f, out, placement, sites, fleet_seed, decode);
   f.finish();
@@ -448,6 +461,7 @@ class Expander {
     ctx->index = index;
     ctx->start_position_enu_m = v.position_enu_m;
     ctx->start_yaw_deg = v.yaw_deg;
+    ctx->departure_time_s = v.departure_time_s;
     if (v.mission) {
       ctx->mission = v.mission.get();
       set_.missions.push_back(std::move(v.mission));

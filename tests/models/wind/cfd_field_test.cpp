@@ -402,7 +402,7 @@ TEST_F(ShippedCfdField, DefaultMissionFliesThroughTheFieldInTheScenario) {
     if (s->scheduler().tick() % 100 != 0) continue;
     const Vec3 p = vec("uav1.truth.position_enu_m");
     if (p.z() < 15.0) continue;
-    const Vec3 wind = vec("wind.wind_enu_mps");
+    const Vec3 wind = vec("uav1.wind.wind_enu_mps");
     const FieldSample expected = field_->sample(p, 0.0, SolidTest::kCaller);
     ASSERT_EQ(expected.region, FieldRegion::kFluid);
     EXPECT_LT((wind - expected.wind_enu_mps).norm(), 0.1) << "at " << p.transpose();

@@ -245,16 +245,18 @@ const char* kHoverWithGust = R"(
 include:
   - scenarios/hover.yaml
 scenario: {duration_s: 25.0}
-modules:
-  wind:
-    type: wind_field
-    rate_group: flight
-    params:
-      gusts: [{start_s: 5.0, duration_s: 8.0, amplitude_enu_mps: [5.0, 0.0, 0.0]}]
-connections:
-  uav1.wind_enu_mps: wind.wind_enu_mps
-  wind.truth: uav1.truth
-  fcs.sensors: sensors1.sensors
+templates:
+  s1000:
+    modules:
+      wind:
+        type: wind_field
+        rate_group: flight
+        params:
+          gusts: [{start_s: 5.0, duration_s: 8.0, amplitude_enu_mps: [5.0, 0.0, 0.0]}]
+    connections:
+      self.wind_enu_mps: wind.wind_enu_mps
+      wind.truth: self.truth
+      fcs.sensors: sensors.sensors
 )";
 
 struct Response {

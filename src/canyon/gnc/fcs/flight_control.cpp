@@ -435,7 +435,7 @@ void FlightControlSystem::update(const msg::VehicleSensors& s, const msg::Autopi
       const double ff = p_.altitude.kd * altitude_ref_.rate() + altitude_ref_.accel();
       az = altitude_pid_.update(altitude_ref_.value() - alt, alt, ff, &vz);
     }
-    commanded_down_ = vz_cmd < -0.1;
+    commanded_down_ = vz_cmd < -p_.landed_descent_cmd_mps;
     collective = weight_N * (1.0 + az / p_.gravity_mps2) / tilt;
     if (on_ground) {
       constexpr double kClimbAccelMps2 = 0.5;  // a command to climb, not noise about hover

@@ -111,8 +111,11 @@ struct FcsParams {
 
   // Ground contact (the FCS's own detector; altitude is not trusted).
   double liftoff_climb_mps = 0.3;          ///< climbing faster than this: in flight
-  double landed_max_climb_mps = 0.15;      ///< |climb| below this while commanded down ...
+  double landed_max_climb_mps = 0.1;       ///< |climb| below this while commanded down ...
   double landed_still_s = 1.0;             ///< ... for this long: on the ground
+  /// "Commanded down": a descent at least this fast (a land command's slowest is 0.3 m/s;
+  /// the safe-hold taper above the floor, slower, is not a landing).
+  double landed_descent_cmd_mps = 0.25;
   double start_landed_max_agl_m = 1.0;     ///< at the first step, on the ground below this AGL
 };
 

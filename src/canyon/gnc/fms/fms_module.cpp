@@ -66,6 +66,9 @@ FmsModule::FmsModule(runtime::ModuleSpec& spec)
       resources_(spec.resources) {
   auto& params = spec.params;
   engaged_ = params.optional<bool>("engaged", true);
+  if (spec.vehicle != nullptr) vehicle_name_ = spec.vehicle->name;
+  departure_time_s_ = params.optional<double>("departure_time_s", spec.vehicle != nullptr ? spec.vehicle->departure_time_s : 0.0,
+                                              {.min = 0.0});
   if (params.has("mission_file")) {
     const config::Node& file_node = params.node("mission_file");
     const auto file = spec.resolve(config::decode<std::string>(file_node), file_node.location());
@@ -319,8 +322,16 @@ void FmsModule::initialize(const runtime::InitContext& ctx) {
     for (std::size_t i = 0; i < counter_names_.size(); ++i) {
       if (counter_names_[i] == name) return {nullptr, &counters_[i]};
     }
-    const runtime::Variable* v = ctx.registry != nullptr ? ctx.registry->find(name) : nullptr;
-    return {v, nullptr};
+    if (ctx.registry == nullptr) return {nullptr, nullptr};
+    // A vehicle's mission names its own variables relative to the vehicle (`wall.
+    // measurement.range_m` is `uav1.wall.measurement.range_m`, `self.truth...` is
+    // `uav1.truth...`), so one mission file serves every vehicle; a full path still works.
+    if (!vehicle_name_.empty()) {
+      const std::string rel(name);
+      const std::string local = rel.rfind("self.", 0) == 0 ? vehicle_name_ + rel.substr(4) : vehicle_name_ + "." + rel;
+      if (const runtime::Variable* v = ctx.registry->find(local)) return {v, nullptr};
+    }
+    return {ctx.registry->find(name), nullptr};
   };
   auto suggest = [&ctx](std::string_view name) { return ctx.registry != nullptr ? ctx.registry->suggest(name) : std::string(); };
   auto check_group = [&ctx, this](const runtime::Expression& e, const SourceLocation& where) {
@@ -512,9 +523,29 @@ void FmsModule::builtin_targets(const State& st, const msg::VehicleSensors& s, m
   }
 }
 
+void FmsModule::wait_for_departure(const msg::VehicleSensors& s) {
+  // On the ground as after a landing: the slowest descent command (the ground holds the
+  // vehicle), its present heading, the safe-hold floor lifted.
+  msg::AutopilotCommands& ap = autopilot_.value();
+  ap.autopilot_engaged = engaged_;
+  ap.fms_engaged = engaged_;
+  hold_position(s.position_enu_m.head<2>(), s, ap);
+  ap.hdg_mode = static_cast<int>(HdgMode::kHdgCmd);
+  ap.heading_cmd_rad = s.heading_rad;
+  ap.thr_mode = static_cast<int>(ThrMode::kVspdCmd);
+  ap.vertical_speed_cmd_mps = -0.3;
+  ap.landing = true;
+}
+
 void FmsModule::step(const runtime::StepContext& ctx) {
   const msg::VehicleSensors& s = sensors_.get();
   time_s_ = ctx.time_s;
+  // A fleet's vehicles leave one after the other: until its departure the vehicle waits on
+  // the ground and the mission has not started.
+  if (ctx.time_s < departure_time_s_) {
+    wait_for_departure(s);
+    return;
+  }
   if (!started_) {
     home_ = s.position_enu_m;
     home_.z() = 0.0;

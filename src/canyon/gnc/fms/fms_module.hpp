@@ -97,6 +97,7 @@ class FmsModule final : public runtime::Module {
   bool builtin_complete(const State& st, const msg::VehicleSensors& s) const;
   void builtin_targets(const State& st, const msg::VehicleSensors& s, msg::AutopilotCommands& ap);
   void hold_position(const Eigen::Vector2d& point, const msg::VehicleSensors& s, msg::AutopilotCommands& ap) const;
+  void wait_for_departure(const msg::VehicleSensors& s);
 
   runtime::Input<msg::VehicleSensors>& sensors_;
   runtime::Output<msg::AutopilotCommands>& autopilot_;
@@ -124,6 +125,8 @@ class FmsModule final : public runtime::Module {
   static constexpr double kLandedStillS = 1.0;
   bool land_descending_ = false;
   bool on_ground_ = false;  ///< a land completed and no take-off since
+  double departure_time_s_ = 0.0;  ///< the mission starts then; on the ground until
+  std::string vehicle_name_;       ///< prefix of the names the mission's expressions use
   double still_while_landing_s_ = 0.0;
   double time_s_ = 0.0;
   Eigen::Vector3d entry_position_ = Eigen::Vector3d::Zero();

@@ -12,7 +12,9 @@ TruthSensorFacade::TruthSensorFacade(runtime::ModuleSpec& spec)
   // Flat ground at the scenario origin's altitude unless said otherwise (the one origin).
   const auto* origin = spec.resources != nullptr ? spec.resources->find<Geodetic>("origin") : nullptr;
   ground_altitude_msl_m_ = spec.params.optional<double>("ground_altitude_msl_m", origin != nullptr ? origin->alt_m : 0.0);
-  declare_parameter({"ground_altitude_msl_m", "m", "terrain height under the vehicle"},
+  // Read in place every step: a write during the run takes effect at the next.
+  declare_parameter({"ground_altitude_msl_m", "m", "terrain height under the vehicle", -1000.0, 80000.0,
+                     runtime::ParameterUpdate::kLive},
                     &ground_altitude_msl_m_);
 }
 

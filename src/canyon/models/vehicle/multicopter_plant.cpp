@@ -305,8 +305,8 @@ void MulticopterPlant::initialize(const runtime::InitContext&) {
       pair_table_[static_cast<std::size_t>(o.material)][static_cast<std::size_t>(o.surface)] = o.properties;
     }
     detector_ = std::make_unique<contact::ContactDetector>(collision_model, *contact_world_);
-    solver_ = contact::ContactSolver(solver_params_);
-    solver_.reserve(contact::kMaxBodyContacts);
+    solver_.emplace(solver_params_);
+    solver_->reserve(contact::kMaxBodyContacts);
     contacts_.reserve(contact::kMaxBodyContacts);
     solver_contacts_.reserve(contact::kMaxBodyContacts);
     impulses_.resize(contact::kMaxBodyContacts);
@@ -343,7 +343,7 @@ void MulticopterPlant::resolve_contacts(double time_s, double h) {
   const MassProperties& mp = model_->mass_properties();
   contact::ContactBody body{mp.mass_kg, mp.inertia_inv, rb.p_W, rb.q_WB, rb.v_W, rb.w_B};
   const double kinetic_energy_J = kinetic_energy(mp, rb);
-  solver_.solve(body, solver_contacts_, h, std::span<contact::ContactImpulse>(impulses_.data(), n));
+  solver_->solve(body, solver_contacts_, h, std::span<contact::ContactImpulse>(impulses_.data(), n));
   x_.segment<3>(0) = body.p_W;
   x_.segment<3>(3) = body.v_W;
   x_[6] = body.q_WB.w();

@@ -159,7 +159,7 @@ class MulticopterPlant final : public runtime::Module {
   std::shared_ptr<const contact::ContactWorld> contact_world_;
   std::vector<std::array<contact::PairProperties, contact::kSurfaceKinds>> pair_table_;
   std::unique_ptr<contact::ContactDetector> detector_;
-  contact::ContactSolver solver_;
+  std::optional<contact::ContactSolver> solver_;  ///< with contact only (its rows take ~43 kB)
   std::vector<contact::BodyContact> contacts_;
   std::vector<contact::SolverContact> solver_contacts_;
   std::vector<contact::ContactImpulse> impulses_;
