@@ -65,8 +65,9 @@ void BM_DetectCityPass(benchmark::State& state) {
 }
 BENCHMARK(BM_DetectCityPass);
 
-// Standing on the ground in a street: eight skid contacts every step, detected and solved.
-void BM_DetectAndSolveResting(benchmark::State& state) {
+// Standing on the ground in a street: eight skid contacts every step, detected and solved,
+// warm-started (`warm`) from the previous step's impulses as the plant does, or cold.
+void detect_and_solve_resting(benchmark::State& state, bool warm) {
   City& c = city();
   contact::ContactDetector detector(c.vehicle.collision, *c.contact_world);
   contact::ContactSolver solver;
@@ -78,27 +79,39 @@ void BM_DetectAndSolveResting(benchmark::State& state) {
   // The street crossing at the city centre (an even block count puts a street there);
   // skid bottoms 0.2921 m below the CG, 0.5 mm into the ground.
   const Vec3 p(0.0, 0.0, 0.2921 - 0.0005);
+  std::int64_t sweeps = 0;
   for (auto _ : state) {
     detector.detect(p, Mat3::Identity(), contacts);
     solver_contacts.clear();
-    for (const auto& bc : contacts) {
-      solver_contacts.push_back({bc.geometry.point_W, bc.geometry.normal_W, bc.geometry.depth_m, {0.2, 0.8, 0.6}});
+    for (std::size_t i = 0; i < contacts.size(); ++i) {
+      const auto& bc = contacts[i];
+      contact::SolverContact sc{bc.geometry.point_W, bc.geometry.normal_W, bc.geometry.depth_m, {0.2, 0.8, 0.6}};
+      if (warm) {
+        // The same contacts every step (the body is reset): the previous impulses persist.
+        sc.warm_normal_Ns = impulses[i].normal_impulse_Ns;
+        sc.warm_friction_W_Ns = impulses[i].friction_impulse_W;
+      }
+      solver_contacts.push_back(sc);
     }
     contact::ContactBody body;
     body.mass_kg = 7.356;
     body.inertia_inv_B = Vec3(1 / 0.3, 1 / 0.3, 1 / 0.6).asDiagonal();
     body.p_W = p;
     body.v_W = Vec3(0.0, 0.0, -0.0245);
-    solver.solve(body, solver_contacts, 0.0025, impulses);
+    sweeps += solver.solve(body, solver_contacts, 0.0025, impulses).velocity_iterations;
     benchmark::DoNotOptimize(body.p_W.data());
   }
   state.counters["contacts"] = static_cast<double>(contacts.size());
+  state.counters["sweeps"] = static_cast<double>(sweeps) / static_cast<double>(state.iterations());
   std::size_t ground_triangles = 0;
   for (const auto& o : c.w->objects()) {
     if (o.kind == world::ObjectKind::kGround) ground_triangles += o.triangle_count;
   }
   state.counters["ground_triangles"] = static_cast<double>(ground_triangles);
 }
+void BM_DetectAndSolveResting(benchmark::State& state) { detect_and_solve_resting(state, true); }
+void BM_DetectAndSolveRestingCold(benchmark::State& state) { detect_and_solve_resting(state, false); }
+BENCHMARK(BM_DetectAndSolveRestingCold);
 BENCHMARK(BM_DetectAndSolveResting);
 
 }  // namespace

@@ -24,8 +24,8 @@ row per vehicle per sample; per-vehicle logs in OUT_DIR/<vehicle>/*.csv):
                                 separation events of summary.json marked
   fleet_altitude.png            altitude of every vehicle versus time
 and the single-vehicle plots above from OUT_DIR/NAME/*.csv, written into OUT_DIR/NAME/,
-for the vehicles named with `--vehicle NAME` (repeatable), or for every vehicle with logs
-when there are at most five of them (the default scenario's uav1).
+for the vehicles named with `--vehicle NAME` (repeatable), or for the one vehicle with logs
+when there is only one (the default scenario's uav1).
 
 Separation events are read from summary.json `separation.events` (or
 `fleet.separation_events`): a list of {"kind": "lowc"|"nmac", "vehicles": [a, b] (names, or
@@ -214,12 +214,13 @@ def unwrap_deg(values):
 
 
 def fcs_names(header):
-    return sorted({h.split(".")[0] for h in header if ".status.lat_mode" in h and h.count(".") == 2})
+    # Any module path, with or without a vehicle prefix (`fcs`, `uav1.fcs`).
+    return sorted({m.group(1) for h in header for m in [re.match(r"^(.*)\.status\.lat_mode$", h)] if m})
 
 
 def plot_fcs(out_dir, log, header, c, f):
     t = c["time"]
-    base = os.path.join(out_dir, f"{log}_{f}")
+    base = os.path.join(out_dir, f"{log}_{f.split('.')[-1]}")  # uav1.fcs -> fcs (in uav1/)
     s = f"{f}.status."
     pairs = [("roll", "roll_cmd_rad", None, True), ("pitch", "pitch_cmd_rad", None, True),
              ("heading", "heading_cmd_rad", None, True), ("altitude [m]", "altitude_cmd_m", "altitude_m", False),
@@ -264,13 +265,13 @@ def plot_fcs(out_dir, log, header, c, f):
 
 def estimator_names(header):
     """Estimator modules in a log: those with <nav>.error.position_enu_m.x columns."""
-    return sorted({h.split(".")[0] for h in header if re.match(r"^[^.]+\.error\.position_enu_m\.x$", h)})
+    return sorted({m.group(1) for h in header for m in [re.match(r"^(.*)\.error\.position_enu_m\.x$", h)] if m})
 
 
 def plot_estimator(out_dir, log, header, c, n):
     """Estimation error with the filter's own 1-sigma bounds, and truth vs estimate."""
     t = c["time"]
-    base = os.path.join(out_dir, f"{log}_{n}")
+    base = os.path.join(out_dir, f"{log}_{n.split('.')[-1]}")  # uav1.nav -> nav (in uav1/)
     fig, ax = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
     for row, (quantity, unit, sigma) in enumerate(
         (("position_enu_m", "m", "position_sigma_m"), ("velocity_enu_mps", "m/s", "velocity_sigma_mps"))
@@ -314,7 +315,8 @@ def plot_run_dir(out_dir, only=None, footprints=None, skip=()):
         for v in vehicles(header):
             if only is not None and v not in only:
                 continue
-            n = sum(1 for h in header if h.startswith(v + "."))
+            # The vehicle's own plant columns (truth, rotors), not its modules' (`uav1.fcs.*`).
+            n = sum(1 for h in header if h.startswith(v + ".truth.") or h.startswith(v + ".rotor"))
             if v not in best or n > best[v][1]:
                 best[v] = (log, n)
     if only is not None:
@@ -338,8 +340,9 @@ def plot_run_dir(out_dir, only=None, footprints=None, skip=()):
 
 
 FLEET_TRACKS = "fleet_tracks.csv"
-# Vehicles with logs plotted without --vehicle (more: only those named).
-MAX_VEHICLES_BY_DEFAULT = 5
+# Vehicles with logs plotted without --vehicle (more: only those named): a run of one
+# vehicle (the default scenario's uav1) is plotted whole.
+MAX_VEHICLES_BY_DEFAULT = 1
 FLEET_COLUMNS = ["time_s", "vehicle", "x_m", "y_m", "z_m", "speed_mps"]
 
 
@@ -496,8 +499,8 @@ def run(out_dir, selected):
     plot_fleet(out_dir, tracks, footprints)
     # Logs other than the tracks directly in out_dir (fleet-level logs) keep their plots.
     plot_run_dir(out_dir, footprints=footprints, skip=(FLEET_TRACKS,))
-    # A run with a few logging vehicles (the default scenario: one) plots each of them
-    # without being asked; a fleet only the ones named.
+    # A run with one logging vehicle (the default scenario) plots it without being asked;
+    # a fleet only the vehicles named.
     if not selected and len(vehicle_dirs(out_dir)) <= MAX_VEHICLES_BY_DEFAULT:
         selected = vehicle_dirs(out_dir)
     for name in selected:

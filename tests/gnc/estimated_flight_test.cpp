@@ -83,7 +83,8 @@ TEST(EstimatedFlight, TheFcsAndFmsReadTheEkfFacade) {
 /// GNSS fixes' own horizontal error RMS plus `margin_m` (the filter cannot remove a
 /// correlated fix error, but must not add to it), GNSS used, velocity and attitude errors.
 struct NavFigures {
-  double horizontal_rms_m, vertical_rms_m, velocity_rms_mps, attitude_rms_deg, gnss_rms_m, gnss_used;
+  double horizontal_rms_m, vertical_rms_m, velocity_rms_mps, attitude_rms_deg, gnss_rms_m, gnss_used,
+      gnss_vertical_rms_m;
 };
 
 const std::vector<std::string> kNavVars = {"uav1.nav.error.position_enu_m.x", "uav1.nav.error.position_enu_m.y",
@@ -91,10 +92,11 @@ const std::vector<std::string> kNavVars = {"uav1.nav.error.position_enu_m.x", "u
                                            "uav1.nav.error.velocity_enu_mps.y", "uav1.nav.error.velocity_enu_mps.z",
                                            "uav1.nav.error.attitude_enu_rad.x", "uav1.nav.error.attitude_enu_rad.y",
                                            "uav1.nav.error.attitude_enu_rad.z", "uav1.gps.horizontal_error_m",
-                                           "uav1.nav.estimate.gnss_used", "uav1.nav.error.valid"};
+                                           "uav1.nav.estimate.gnss_used", "uav1.nav.error.valid",
+                                           "uav1.gps.vertical_error_m"};
 
 NavFigures nav_figures(const Trace& tr, std::size_t first, const std::vector<bool>& in_flight) {
-  std::vector<double> h, v, vel, att, gnss, used;
+  std::vector<double> h, v, vel, att, gnss, used, gnss_v;
   for (std::size_t i = 0; i < tr.t.size(); ++i) {
     if (!in_flight[i] || tr.columns[first + 11][i] == 0.0) continue;
     const auto c = [&](std::size_t k) { return tr.columns[first + k][i]; };
@@ -104,10 +106,11 @@ NavFigures nav_figures(const Trace& tr, std::size_t first, const std::vector<boo
     att.push_back(std::sqrt(c(6) * c(6) + c(7) * c(7) + c(8) * c(8)) * 180.0 / M_PI);
     gnss.push_back(c(9));
     used.push_back(c(10));
+    gnss_v.push_back(c(12));
   }
   double used_fraction = 0.0;
   for (double u : used) used_fraction += u;
-  return {rms(h), rms(v), rms(vel), rms(att), rms(gnss), used.empty() ? 0.0 : used_fraction / used.size()};
+  return {rms(h), rms(v), rms(vel), rms(att), rms(gnss), used.empty() ? 0.0 : used_fraction / used.size(), rms(gnss_v)};
 }
 
 void check_nav(const NavFigures& n, const char* what, double max_velocity_mps, double max_attitude_deg) {
@@ -117,7 +120,10 @@ void check_nav(const NavFigures& n, const char* what, double max_velocity_mps, d
               100 * n.gnss_used);
   EXPECT_GT(n.gnss_rms_m, 0.5) << "the GNSS error is the dominant, expected error source";
   EXPECT_LT(n.horizontal_rms_m, n.gnss_rms_m + 0.5) << "the EKF must not be worse than the fixes it fuses";
-  EXPECT_LT(std::abs(n.vertical_rms_m), 1.0);  // baro-aided height (measured 0.1-0.4 m)
+  // Baro-aided height: the barometer's bias is learnt from GNSS, so over a flight the
+  // absolute height is as good as the fixes' vertical error, which is correlated over
+  // minutes (seeds 1-6 of the hover: 0.2-1.9 m). Not worse than the fixes it fuses.
+  EXPECT_LT(std::abs(n.vertical_rms_m), n.gnss_vertical_rms_m + 0.5) << "GNSS vertical " << n.gnss_vertical_rms_m;
   EXPECT_LT(n.velocity_rms_mps, max_velocity_mps);
   EXPECT_LT(n.attitude_rms_deg, max_attitude_deg);
   EXPECT_GT(n.gnss_used, 0.95) << "GNSS fixes must pass the innovation gate";
@@ -137,13 +143,16 @@ TEST(EstimatedFlight, HoverHoldsAltitude) {
     est_err.push_back(tr.columns[1][i] - 30.0);
   }
   // Truth (flight_performance_test): < 0.2 m, measured 0.0006 m. On the estimate the
-  // controller holds the estimated altitude nearly as tightly (measured 0.016 m); the truth
-  // is off by the vertical navigation error (measured 0.35 m RMS): bound 0.6 m.
+  // controller holds the estimated altitude nearly as tightly (measured 0.022 m); the truth
+  // is off by the vertical navigation error (1.39 m RMS with seed 1; 0.2-1.9 m over seeds
+  // 1-6): bound the GNSS fixes' vertical RMS + 0.6 m.
   std::printf("hover on the estimate: truth altitude RMS %.3f m, estimated altitude RMS %.3f m\n", rms(truth_err),
               rms(est_err));
+  const NavFigures n = nav_figures(tr, 2, window);
   EXPECT_LT(rms(est_err), 0.2);
-  EXPECT_LT(rms(truth_err), 0.6);
-  check_nav(nav_figures(tr, 2, window), "hover", 0.1, 3.0);
+  // The truth is off by the vertical navigation error, which is the fixes' (check_nav).
+  EXPECT_LT(rms(truth_err), n.gnss_vertical_rms_m + 0.6);
+  check_nav(n, "hover", 0.1, 3.0);
 }
 
 TEST(EstimatedFlight, AltitudeStepTenMetres) {
@@ -224,12 +233,15 @@ void check_loop(const char* name, const std::string& scenario, double max_est_rm
   check_nav(nav_figures(tr, 11, in_flight), name, max_velocity_mps, max_attitude_deg);
 }
 
-// Calm: on truth 0.253 m (< 0.5 m); on the estimate measured 0.226 m of the estimate and
-// 4.18 m of the truth (the ~5.5 m GNSS error projected across the legs); bounds 0.5, 5 m.
-TEST(EstimatedFlight, WaypointLoopCalm) { check_loop("waypoint loop", kLoopOnEstimate, 0.5, 5.0, 0.25, 1.5); }
-// Wind: on truth 0.561 m (< 1.5 m); measured 0.575 m and 4.26 m; bounds 1.5 m and 5 m.
+// Calm: on truth 0.253 m (< 0.5 m). On the estimate the estimate's cross-track jitters with
+// the fixes (measured 0.56 m with the shipped GNSS budget, seed 1); the truth is off by the
+// GNSS error across the legs. Velocity and attitude errors over seeds 1-6 of this flight:
+// 0.05-0.30 m/s and 0.7-1.9 deg RMS (the fixes' minutes-long correlated errors and the IMU's
+// unmodelled scale factors; see the navigation issue): bounds 0.35 m/s and 3 deg.
+TEST(EstimatedFlight, WaypointLoopCalm) { check_loop("waypoint loop", kLoopOnEstimate, 0.75, 5.0, 0.35, 3.0); }
+// Wind: on truth 0.561 m (< 1.5 m); bounds 1.5 m and 5 m, velocity and attitude as calm.
 TEST(EstimatedFlight, WaypointLoopFiveMetresPerSecondWind) {
-  check_loop("scenarios/waypoint_loop_wind.yaml", "scenarios/waypoint_loop_wind.yaml", 1.5, 5.0, 0.3, 1.5);
+  check_loop("scenarios/waypoint_loop_wind.yaml", "scenarios/waypoint_loop_wind.yaml", 1.5, 5.0, 0.35, 3.0);
 }
 
 /// Wall following needs no GNSS across the street (the range sensor holds the distance),
@@ -253,7 +265,9 @@ void check_wall_follow(const std::string& scenario, double max_rms) {
   ASSERT_GT(err.size(), 300u);
   std::printf("%s on the estimate: wall distance RMS %.3f m\n", scenario.c_str(), rms(err));
   EXPECT_LT(rms(err), max_rms);
-  check_nav(nav_figures(tr, 5, in_flight), scenario.c_str(), 0.25, 1.5);
+  // Attitude: the hover's 3 deg (the IMU's unmodelled scale-factor and cross-axis errors;
+  // the wall-following flight measured 0.6-2.4 deg RMS over seeds 1-6).
+  check_nav(nav_figures(tr, 5, in_flight), scenario.c_str(), 0.25, 3.0);
 }
 
 // On truth 0.080 / 0.083 m (< 0.3 m); on the estimate 0.107 / 0.091 m: the 0.3 m bound holds.

@@ -11,3 +11,7 @@ canyon_add_test(runtime_test
   LIBS canyon_runtime)
 add_dependencies(runtime_test canyon_example_plugin canyon_test_plugin_bad_abi
                  canyon_test_plugin_throwing)
+
+# The registry at fleet scale (bytes and variables per truth-navigation S1000, find/match
+# speed): builds a fleet scenario, hence canyon_sim.
+canyon_add_test(registry_fleet_test SOURCES registry_fleet_test.cpp LIBS canyon_sim)

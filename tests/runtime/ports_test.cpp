@@ -107,22 +107,22 @@ TEST(Ports, VariablesOfAModuleAreRegisteredUnderItsName) {
 
   const Variable* gain = reg.find("a.gain");
   ASSERT_NE(gain, nullptr);
-  EXPECT_EQ(gain->kind, VariableKind::kParameter);
-  EXPECT_TRUE(gain->writable);
-  EXPECT_EQ(gain->min, 0.0);
-  EXPECT_EQ(gain->max, 10.0);
+  EXPECT_EQ(gain->kind(), VariableKind::kParameter);
+  EXPECT_TRUE(gain->writable());
+  EXPECT_EQ(gain->min(), 0.0);
+  EXPECT_EQ(gain->max(), 10.0);
   // Unconnected input: owns its value (the fallback) and is settable.
   const Variable* a_u = reg.find("a.u");
   ASSERT_NE(a_u, nullptr);
-  EXPECT_EQ(a_u->kind, VariableKind::kInput);
-  EXPECT_TRUE(a_u->writable);
+  EXPECT_EQ(a_u->kind(), VariableKind::kInput);
+  EXPECT_TRUE(a_u->writable());
   EXPECT_EQ(a_u->read(), 0.5);
   // Connected input: mirrors its source, read-only.
   const Variable* b_u = reg.find("b.u");
   ASSERT_NE(b_u, nullptr);
-  EXPECT_FALSE(b_u->writable);
+  EXPECT_FALSE(b_u->writable());
   EXPECT_THROW(s.registry().write("b.u", 1.0), InputError);
-  EXPECT_FALSE(reg.find("a.y")->writable);
+  EXPECT_FALSE(reg.find("a.y")->writable());
 
   s.registry().write("a.gain", 4.0);
   s.registry().write("a.u", 1.5);

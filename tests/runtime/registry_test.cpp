@@ -49,9 +49,9 @@ using ::testing::HasSubstr;
 
 using canyon::test::input_error_message;
 
-Variable make_double(const std::string& path, double* data, bool writable, double min = -INFINITY,
+VariableSpec make_double(const std::string& path, double* data, bool writable, double min = -INFINITY,
                      double max = INFINITY) {
-  Variable v;
+  VariableSpec v;
   v.path = path;
   v.type = ScalarType::kDouble;
   v.kind = writable ? VariableKind::kParameter : VariableKind::kOutput;
@@ -65,7 +65,7 @@ Variable make_double(const std::string& path, double* data, bool writable, doubl
 
 std::vector<std::string> paths(const std::vector<const Variable*>& vars) {
   std::vector<std::string> out;
-  for (const Variable* v : vars) out.push_back(v->path);
+  for (const Variable* v : vars) out.push_back(v->path());
   return out;
 }
 
@@ -73,7 +73,7 @@ TEST(Registry, FindsAddedVariablesByExactPath) {
   Registry reg;
   double mass = 1.5;
   const Variable& added = reg.add(make_double("uav1.payload_kg", &mass, true));
-  EXPECT_EQ(added.path, "uav1.payload_kg");
+  EXPECT_EQ(added.path(), "uav1.payload_kg");
   const Variable* found = reg.find("uav1.payload_kg");
   ASSERT_NE(found, nullptr);
   EXPECT_EQ(found, &added);
@@ -136,7 +136,7 @@ TEST(Registry, UnknownPathIsAnInputErrorWithASuggestion) {
 TEST(Registry, WriteRejectsVariablesThatAreNotWritable) {
   Registry reg;
   double speed = 400.0;
-  Variable v = make_double("uav1.rotor0.speed_radps", &speed, false);
+  VariableSpec v = make_double("uav1.rotor0.speed_radps", &speed, false);
   v.kind = VariableKind::kState;
   reg.add(v);
   const std::string msg = input_error_message([&] { reg.write("uav1.rotor0.speed_radps", 1.0); });
@@ -176,13 +176,13 @@ TEST(Registry, IntAndBoolVariablesAcceptOnlyRepresentableValues) {
   Registry reg;
   int count = 1;
   bool flag = false;
-  Variable vi;
+  VariableSpec vi;
   vi.path = "m.count";
   vi.type = ScalarType::kInt;
   vi.writable = true;
   vi.data = &count;
   reg.add(vi);
-  Variable vb;
+  VariableSpec vb;
   vb.path = "m.flag";
   vb.type = ScalarType::kBool;
   vb.writable = true;
@@ -213,7 +213,7 @@ TEST(Registry, IntAndBoolVariablesAcceptOnlyRepresentableValues) {
 TEST(Registry, IntVariableRejectsValuesOutsideTheIntRange) {
   Registry reg;
   int count = 1;
-  Variable vi;
+  VariableSpec vi;
   vi.path = "m.count";
   vi.type = ScalarType::kInt;
   vi.writable = true;
@@ -237,28 +237,28 @@ TEST(Fields, StructMembersGetDottedAndIndexedPaths) {
       "uav1.probe.corners_m[0].z", "uav1.probe.corners_m[1].x", "uav1.probe.corners_m[1].y",
       "uav1.probe.corners_m[1].z", "uav1.probe.mode",           "uav1.probe.armed"};
   std::vector<std::string> got;
-  for (const auto& v : reg.all()) got.push_back(v->path);
+  for (const auto& v : reg.all()) got.push_back(v->path());
   EXPECT_EQ(got, expected);
 
   // Each leaf points at its member, with its unit and scalar type.
   const Variable* y = reg.find("uav1.probe.position_m.y");
   ASSERT_NE(y, nullptr);
-  EXPECT_EQ(y->data, &m.position_m.y());
-  EXPECT_EQ(y->unit, "m");
-  EXPECT_EQ(y->type, ScalarType::kDouble);
-  EXPECT_EQ(y->kind, VariableKind::kOutput);
-  EXPECT_EQ(y->description, "probe message");
-  EXPECT_FALSE(y->writable);
-  EXPECT_EQ(reg.find("uav1.probe.corners_m[1].z")->data, &m.corners_m[1].z());
+  EXPECT_EQ(y->data(), &m.position_m.y());
+  EXPECT_EQ(y->unit(), "m");
+  EXPECT_EQ(y->type(), ScalarType::kDouble);
+  EXPECT_EQ(y->kind(), VariableKind::kOutput);
+  EXPECT_EQ(y->description(), "probe message");
+  EXPECT_FALSE(y->writable());
+  EXPECT_EQ(reg.find("uav1.probe.corners_m[1].z")->data(), &m.corners_m[1].z());
   EXPECT_EQ(reg.find("uav1.probe.corners_m[1].z")->read(), 22.0);
   EXPECT_EQ(reg.find("uav1.probe.attitude.w")->read(), 1.0);
   EXPECT_EQ(reg.find("uav1.probe.gains[2]")->read(), 0.3);
-  EXPECT_EQ(reg.find("uav1.probe.mode")->type, ScalarType::kInt);
+  EXPECT_EQ(reg.find("uav1.probe.mode")->type(), ScalarType::kInt);
   EXPECT_EQ(reg.find("uav1.probe.mode")->read(), 4.0);
-  EXPECT_EQ(reg.find("uav1.probe.armed")->type, ScalarType::kBool);
+  EXPECT_EQ(reg.find("uav1.probe.armed")->type(), ScalarType::kBool);
   EXPECT_EQ(reg.find("uav1.probe.armed")->read(), 1.0);
-  EXPECT_EQ(reg.find("uav1.probe.gains[2]")->unit, "1");
-  EXPECT_EQ(reg.find("uav1.probe.mode")->unit, "");
+  EXPECT_EQ(reg.find("uav1.probe.gains[2]")->unit(), "1");
+  EXPECT_EQ(reg.find("uav1.probe.mode")->unit(), "");
 }
 
 TEST(Fields, WritableFieldsWriteThroughToTheStruct) {
@@ -285,11 +285,11 @@ TEST(Fields, ScalarAndVectorValuesAtTheTopLevel) {
   reg.add_fields("m.v", v, VariableKind::kState, "m/s", "", false);
   reg.add_fields("m.counts", counts, VariableKind::kState, "", "", false);
   EXPECT_EQ(reg.find("m.d")->read(), 0.25);
-  EXPECT_EQ(reg.find("m.d")->unit, "s");
+  EXPECT_EQ(reg.find("m.d")->unit(), "s");
   EXPECT_EQ(reg.find("m.v.z")->read(), 3.0);
-  EXPECT_EQ(reg.find("m.v.z")->unit, "m/s");
+  EXPECT_EQ(reg.find("m.v.z")->unit(), "m/s");
   EXPECT_EQ(reg.find("m.counts[1]")->read(), 6.0);
-  EXPECT_EQ(reg.find("m.counts[1]")->type, ScalarType::kInt);
+  EXPECT_EQ(reg.find("m.counts[1]")->type(), ScalarType::kInt);
   EXPECT_EQ(reg.all().size(), 6u);
 }
 

@@ -141,9 +141,9 @@ int command_list(const ListArgs& args) {
   }
   std::printf("variables (path, kind, type, unit%s):\n", "");
   for (const auto* v : simulation->scheduler().registry().match(args.pattern)) {
-    std::printf("  %-48s %-9s %-6s %-8s %s%s\n", v->path.c_str(), std::string(runtime::to_string(v->kind)).c_str(),
-                std::string(runtime::to_string(v->type)).c_str(), v->unit.c_str(), v->description.c_str(),
-                v->writable ? " [settable]" : "");
+    std::printf("  %-48s %-9s %-6s %-8s %s%s\n", v->path().c_str(), std::string(runtime::to_string(v->kind())).c_str(),
+                std::string(runtime::to_string(v->type())).c_str(), std::string(v->unit()).c_str(),
+                std::string(v->description()).c_str(), v->writable() ? " [settable]" : "");
   }
   return 0;
 }

@@ -54,19 +54,9 @@ void Module::register_variables(Registry& reg) {
   const std::string prefix = name_ + ".";
   for (std::size_t i = 0; i < parameter_specs_.size(); ++i) {
     const ParameterSpec& spec = parameter_specs_[i];
-    Variable v;
-    v.path = prefix + spec.name;
-    v.type = parameter_slots_[i].type;
-    v.kind = VariableKind::kParameter;
-    v.unit = spec.unit;
-    v.description = spec.description;
-    v.min = spec.min;
-    v.max = spec.max;
-    v.writable = true;
-    v.update = spec.update;
-    v.data = parameter_slots_[i].data;
-    if (spec.update == ParameterUpdate::kReconfigure) v.on_written = &Module::dispatch_parameter_written;
-    reg.add(std::move(v));
+    reg.add(prefix + spec.name, parameter_slots_[i].type, VariableKind::kParameter, spec.unit, spec.description,
+            /*writable=*/true, parameter_slots_[i].data, spec.min, spec.max, spec.update,
+            spec.update == ParameterUpdate::kReconfigure ? &Module::dispatch_parameter_written : nullptr);
   }
   for (const auto& in : inputs_) in->register_fields(reg, prefix + in->name());
   for (const auto& out : outputs_) out->register_fields(reg, prefix + out->name());

@@ -4,6 +4,7 @@ add_library(canyon_sim
   world_config.cpp
   vehicles.cpp
   fleet_monitor.cpp
+  vehicle_contact_hook.cpp
 )
 target_include_directories(canyon_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(canyon_sim PUBLIC canyon_io canyon_runtime canyon_config canyon_models canyon_gnc canyon_fleet)

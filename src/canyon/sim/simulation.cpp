@@ -429,7 +429,7 @@ void Simulation::build_logs(config::MapReader& logs) {
                                                 (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
         }
         for (const runtime::Variable* v : matched) {
-          columns.push_back({v->path, v, {}});
+          columns.push_back({v->path(), v, {}});
         }
       }
     }

@@ -309,6 +309,56 @@ TEST(PlantContact, StepInContactDoesNotAllocate) {
   EXPECT_EQ(p.plant().contacts().size(), 8u);
 }
 
+// Resting is cheap: an S1000 standing on its skids (100 Hz, one sub-step, as in the fleet
+// scenarios) solves its eight contacts in one or two sweeps, warm-started from the
+// previous step, while its support stays the weight. Negative control: the same vehicle
+// dropped level onto the ground at 2 m/s needs many sweeps and rebounds at e v- (skid on
+// ground: restitution min(0.2, 0.5) = 0.2).
+TEST(PlantContact, RestingS1000SolvesInFewSweepsAndAnImpactStillConverges) {
+  runtime::Resources resources;
+  resources.put("world", box_building_world({20, 20}, {40, 40}, 10.0));
+  const std::filesystem::path s1000 = kRoot / "data/vehicles/dji_s1000.yaml";
+  const double z0 = s1000_standing_height(load_vehicle_file(s1000, {kRoot}));
+  {
+    Plant p(s1000,
+            "world: {earth: flat}\ninitial: {position_enu_m: [0.0, 0.0, " + std::to_string(z0) + "], rotor_speed: 0.0}\n",
+            &resources, 0.01);
+    for (int k = 0; k < 100; ++k) p.step();  // settle for 1 s
+    int max_sweeps = 0;
+    double mean_sweeps = 0.0;
+    for (int k = 0; k < 500; ++k) {
+      p.step();
+      max_sweeps = std::max(max_sweeps, p.plant().last_contact_solve().velocity_iterations);
+      mean_sweeps += p.plant().last_contact_solve().velocity_iterations / 500.0;
+      ASSERT_TRUE(p.plant().last_contact_solve().converged);
+    }
+    ::testing::Test::RecordProperty("resting_mean_sweeps", std::to_string(mean_sweeps));
+    EXPECT_EQ(p.plant().contacts().size(), 8u);
+    EXPECT_LE(max_sweeps, 2);
+    EXPECT_NEAR(p.plant().truth().specific_force_flu_mps2.z(), kG, 0.003 * kG);
+    EXPECT_LT(p.rb().v_W.norm(), 1e-5);
+  }
+  {
+    const double drop_speed = 2.0;
+    // Skid bottoms 2 cm above the ground, falling at 2 m/s: the impact is in the first steps.
+    Plant p(s1000,
+            "world: {earth: flat}\ninitial: {position_enu_m: [0.0, 0.0, " + std::to_string(z0 + 0.02) +
+                "], velocity_enu_mps: [0.0, 0.0, " + std::to_string(-drop_speed) + "], rotor_speed: 0.0}\n",
+            &resources, 0.01);
+    int impact_sweeps = 0;
+    for (int k = 0; k < 5 && impact_sweeps == 0; ++k) {
+      p.step();
+      impact_sweeps = p.plant().last_contact_solve().velocity_iterations;
+    }
+    ASSERT_GT(impact_sweeps, 0);
+    EXPECT_TRUE(p.plant().last_contact_solve().converged);
+    EXPECT_GT(impact_sweeps, 3);
+    // Rebound: e times the approach speed (the approach includes up to one step of gravity).
+    EXPECT_NEAR(p.rb().v_W.z(), 0.2 * drop_speed, 0.2 * kG * 0.01 + 1e-3);
+    EXPECT_LT(std::abs(p.rb().v_W.x()) + std::abs(p.rb().v_W.y()), 1e-6);
+  }
+}
+
 // Take-off from the ground, flight over a 10 m building and landing on its roof, with
 // the flight control system in vertical-speed and ground-speed hold.
 TEST(PlantContact, S1000TakesOffAndLandsOnARooftop) {

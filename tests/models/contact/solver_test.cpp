@@ -69,5 +69,60 @@ TEST(ContactSolver, PenetrationCorrectionInjectsNoVelocity) {
   EXPECT_LE(lift, 0.01 - 1e-4);
 }
 
+// A box resting on four corners (redundant contacts: the Gauss-Seidel sweeps converge
+// slowly from zero). Warm-started from the previous step's converged impulses, the first
+// sweep confirms them: one sweep, and the same velocities as the cold solve to the
+// tolerance. Negative control: a different load (an impact) warm-started from the resting
+// impulses still needs many sweeps and reaches the cold solution.
+TEST(ContactSolver, WarmStartFromTheConvergedSolutionConfirmsItInOneSweep) {
+  ContactSolver solver;
+  auto resting_box = [](double vz) {
+    ContactBody body;
+    body.mass_kg = 2.0;
+    body.inertia_inv_B = Vec3(1.0 / 0.033, 1.0 / 0.033, 1.0 / 0.053).asDiagonal();
+    body.p_W = Vec3(0, 0, 0.1);
+    body.v_W = Vec3(0.01, 0.0, vz);  // a slight slide held by static friction
+    return body;
+  };
+  std::array<SolverContact, 4> contacts;
+  int k = 0;
+  for (double x : {-0.2, 0.2}) {
+    for (double y : {-0.2, 0.2}) contacts[static_cast<std::size_t>(k++)] = {Vec3(x, y, 0.0), Vec3::UnitZ(), 5e-5, {0.2, 0.8, 0.6}};
+  }
+  const double h = 0.01;
+  const double vz_resting = -9.81 * h;  // one step of gravity into the ground
+  std::array<ContactImpulse, 4> cold_out;
+  ContactBody cold = resting_box(vz_resting);
+  const SolveStats cold_stats = solver.solve(cold, contacts, h, cold_out);
+  EXPECT_TRUE(cold_stats.converged);
+  EXPECT_GT(cold_stats.velocity_iterations, 3);
+  EXPECT_EQ(cold_stats.position_iterations, 0);  // within the slop: nothing to correct
+
+  std::array<SolverContact, 4> warm_contacts = contacts;
+  for (std::size_t i = 0; i < 4; ++i) {
+    warm_contacts[i].warm_normal_Ns = cold_out[i].normal_impulse_Ns;
+    warm_contacts[i].warm_friction_W_Ns = cold_out[i].friction_impulse_W;
+  }
+  std::array<ContactImpulse, 4> warm_out;
+  ContactBody warm = resting_box(vz_resting);
+  const SolveStats warm_stats = solver.solve(warm, warm_contacts, h, warm_out);
+  EXPECT_TRUE(warm_stats.converged);
+  EXPECT_EQ(warm_stats.velocity_iterations, 1);
+  const double tol = solver.params().velocity_tolerance_mps;
+  EXPECT_NEAR((warm.v_W - cold.v_W).norm(), 0.0, 4 * tol);
+  EXPECT_NEAR((warm.w_B - cold.w_B).norm(), 0.0, 4 * tol / 0.2);
+  EXPECT_NEAR(warm.v_W.norm(), 0.0, 4 * tol);  // at rest: the support and friction hold it
+
+  // Negative control: an impact at 2 m/s, warm-started from the resting impulses.
+  std::array<ContactImpulse, 4> impact_cold_out, impact_warm_out;
+  ContactBody impact_cold = resting_box(-2.0), impact_warm = resting_box(-2.0);
+  solver.solve(impact_cold, contacts, h, impact_cold_out);
+  const SolveStats impact_stats = solver.solve(impact_warm, warm_contacts, h, impact_warm_out);
+  EXPECT_TRUE(impact_stats.converged);
+  EXPECT_GT(impact_stats.velocity_iterations, 3);
+  EXPECT_NEAR(impact_warm.v_W.z(), 0.2 * 2.0, 1e-5);  // Newton: v+ = e |v-| (level box, all four corners)
+  EXPECT_NEAR((impact_warm.v_W - impact_cold.v_W).norm(), 0.0, 1e-5);
+}
+
 }  // namespace
 }  // namespace canyon::models::contact

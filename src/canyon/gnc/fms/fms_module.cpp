@@ -336,8 +336,8 @@ void FmsModule::initialize(const runtime::InitContext& ctx) {
   auto suggest = [&ctx](std::string_view name) { return ctx.registry != nullptr ? ctx.registry->suggest(name) : std::string(); };
   auto check_group = [&ctx, this](const runtime::Expression& e, const SourceLocation& where) {
     for (const runtime::Variable* v : e.variables()) {
-      if (ctx.same_rate_group && !ctx.same_rate_group(v->owner)) {
-        throw InputError(where, "'" + v->path + "' belongs to a module in another rate group than '" + name() +
+      if (ctx.same_rate_group && !ctx.same_rate_group(v->owner())) {
+        throw InputError(where, "'" + v->path() + "' belongs to a module in another rate group than '" + name() +
                                     "'; connect it through a port");
       }
     }

@@ -22,10 +22,18 @@
 ///     caused within it. This removes the sink of g h^2 / 2 per step and the creep of a
 ///     body held by static friction on a slope.
 ///
-/// Pure algorithm, allocation-free after construction.
+/// Warm starting (Catto 2005; Box2D, Bullet's persistent manifolds): a contact that
+/// persists from the previous step may carry that step's impulses (SolverContact::warm_*),
+/// applied before the sweeps. A resting body then starts at the previous solution, which
+/// still satisfies its contacts, and the first sweep confirms it (docs/models/contact.md,
+/// "Resting contact is cheap"). The converged impulses are the same either way, to the
+/// velocity tolerance.
+///
+/// Pure algorithm; no allocation: the rows live in per-thread storage of fixed size
+/// (kMaxSolverContacts), so the solver object holds only its parameters.
 
+#include <cstddef>
 #include <span>
-#include <vector>
 
 #include "canyon/core/frames.hpp"
 #include "canyon/models/contact/collision_model.hpp"
@@ -41,7 +49,17 @@ struct ContactSolverParams {
   double penetration_slop_m = 1e-4;
   /// Fraction of the penetration beyond the slop removed per step.
   double position_correction = 0.8;
+  /// Sweeps stop once no impulse of a sweep changes the velocity at its contact by more
+  /// than this [m/s]. 1 um/s: over one step h it moves the contact by 1e-6 h (1e-8 m at
+  /// h = 10 ms, 1e-4 of the penetration slop); as a force it is m 1e-6 / h, an acceleration
+  /// error of 1e-4 m/s^2 at h = 10 ms, below an accelerometer's resolution (~1e-3 g); held
+  /// by static friction for 60 s it would drift 60 um, under the 1 mm the resting test
+  /// allows; against the smallest bounce (bounce_speed_mps = 0.2 m/s) it is 5e-6.
+  double velocity_tolerance_mps = 1e-6;
 };
+
+/// Largest number of contacts one solve() takes.
+inline constexpr std::size_t kMaxSolverContacts = 128;
 
 /// The body: mass properties about the CG (body axes) and its state in the world frame.
 struct ContactBody {
@@ -59,6 +77,10 @@ struct SolverContact {
   Vec3 normal_W = Vec3::UnitZ();  ///< from the surface toward the body
   double depth_m = 0.0;
   PairProperties pair;
+  /// Warm start: the impulses this contact received in the previous step (persistent
+  /// contacts; zero for a new one) [N s]. Only where the iterations start, not the result.
+  double warm_normal_Ns = 0.0;
+  Vec3 warm_friction_W_Ns = Vec3::Zero();
 };
 
 /// What the solver did at one contact.
@@ -69,34 +91,26 @@ struct ContactImpulse {
   bool sliding = false;
 };
 
+/// How much work a solve took (the velocity sweeps stop at convergence).
+struct SolveStats {
+  int velocity_iterations = 0;  ///< Gauss-Seidel sweeps over the real velocities
+  int position_iterations = 0;  ///< sweeps over the pseudo-velocities (0: no penetration beyond the slop)
+  bool converged = false;       ///< the velocity sweeps met velocity_tolerance_mps
+};
+
 class ContactSolver {
  public:
   explicit ContactSolver(ContactSolverParams params = {});
   const ContactSolverParams& params() const { return params_; }
 
   /// Resolves `contacts` on `body` over a step of h seconds. Writes one ContactImpulse per
-  /// contact into `impulses` (same size). Precondition: contacts.size() <= capacity given
-  /// by reserve() (128 by default).
-  void solve(ContactBody& body, std::span<const SolverContact> contacts, double h,
-             std::span<ContactImpulse> impulses);
-
-  void reserve(std::size_t contacts);
+  /// contact into `impulses` (same size). Precondition: contacts.size() <=
+  /// kMaxSolverContacts (checked: InternalError). Thread-safe for distinct bodies.
+  SolveStats solve(ContactBody& body, std::span<const SolverContact> contacts, double h,
+                   std::span<ContactImpulse> impulses) const;
 
  private:
-  struct Row {
-    Vec3 r = Vec3::Zero();
-    Vec3 n = Vec3::Zero(), t1 = Vec3::Zero(), t2 = Vec3::Zero();
-    Vec3 rn = Vec3::Zero(), rt1 = Vec3::Zero(), rt2 = Vec3::Zero();  ///< r x direction
-    Vec3 in = Vec3::Zero(), it1 = Vec3::Zero(), it2 = Vec3::Zero();  ///< I_W^-1 (r x direction)
-    double k_n = 0.0, k_t1 = 0.0, k_t2 = 0.0;  ///< 1 / effective mass
-    double target = 0.0;
-    double lambda_n = 0.0, lambda_t1 = 0.0, lambda_t2 = 0.0, lambda_p = 0.0;
-    double bias = 0.0;  ///< pseudo-velocity target
-    double approach = 0.0;  ///< -v_n before the solve
-    bool sliding = false;
-  };
   ContactSolverParams params_;
-  std::vector<Row> rows_;
 };
 
 }  // namespace canyon::models::contact

@@ -9,8 +9,10 @@
 /// cells under a shape's bounding sphere; actors (few, moving) are tested against the
 /// bounding box of their current mesh.
 ///
-/// ContactDetector holds one body's prepared shapes and all scratch memory, so detect()
-/// does not allocate. It reads only const members of the World (safe from any worker).
+/// ContactDetector holds one body's prepared shapes; its working memory (placed vertices,
+/// pair contacts) is per thread and of fixed size, so detect() does not allocate and a
+/// vehicle carries no detection scratch. It reads only const members of the World (safe
+/// from any worker).
 
 #include <algorithm>
 #include <cmath>
@@ -37,14 +39,19 @@ class ContactWorld {
   const world::World* world() const { return world_; }
 
   /// Triangles of the static mesh whose bounding boxes overlap the box [lo, hi]: calls
-  /// visit(triangle) once per candidate, using `stamps` (sized triangle_count(), all
-  /// below `stamp`) to skip repeats.
+  /// visit(triangle) once per candidate. A triangle listed in several cells of the query
+  /// is visited only in the first of them (its lowest cell within the query range), so no
+  /// per-query "seen" marks are needed.
   template <class Visit>
-  void for_each_candidate(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& stamps, std::uint32_t stamp,
-                          Visit&& visit) const;
+  void for_each_candidate(const Vec3& lo, const Vec3& hi, Visit&& visit) const;
   std::size_t triangle_count() const { return tri_lo_.size(); }
 
  private:
+  /// Cell along one axis of coordinate x (clamped to the grid), as the build assigns it.
+  int cell_index(double x, double origin, int cells) const {
+    return std::clamp(static_cast<int>(std::floor((x - origin) / cell_)), 0, cells - 1);
+  }
+
   const world::World* world_ = nullptr;
   double cell_ = 10.0;
   double x0_ = 0.0, y0_ = 0.0;
@@ -65,36 +72,39 @@ struct BodyContact {
 /// Maximum contacts kept per body per step (further ones are dropped and counted).
 inline constexpr int kMaxBodyContacts = 128;
 
+/// Upper bound of contacts of one body, from its shapes: every contact point of a shape
+/// (box corners, cylinder rim points, hull points; one for a sphere) touching one surface
+/// at once, plus one edge-edge contact per shape; at most kMaxBodyContacts. A body whose
+/// shapes touch several surfaces at once (a corner) may have more: they are solved, and
+/// what keeps only this many (a plant's persistent contacts) counts the rest as dropped.
+int contact_capacity(const CollisionModel& model);
+
 class ContactDetector {
  public:
   ContactDetector(const CollisionModel& model, const ContactWorld& world);
 
   /// Contacts of the body at position p_W (its reference point, the CG) and attitude R_WB
-  /// (body FLU to world ENU). Fills `out` (cleared first; capacity kMaxBodyContacts,
-  /// reserved here) and returns the number of contacts dropped for lack of room.
-  int detect(const Vec3& p_W, const Mat3& R_WB, std::vector<BodyContact>& out);
+  /// (body FLU to world ENU). Writes up to out.size() contacts into `out`, sets `count`,
+  /// and returns the number of contacts dropped for lack of room.
+  int detect(const Vec3& p_W, const Mat3& R_WB, std::span<BodyContact> out, std::size_t& count) const;
+  /// The same into a vector (cleared first; capacity kMaxBodyContacts, reserved here).
+  int detect(const Vec3& p_W, const Mat3& R_WB, std::vector<BodyContact>& out) const;
 
   const std::vector<ShapeGeometry>& geometry() const { return geometry_; }
+  const CollisionModel& model() const { return model_; }
+  const ContactWorld& world() const { return world_; }
   /// Radius of a sphere about the body reference point enclosing every shape [m].
   double bounding_radius_m() const { return bounding_radius_m_; }
 
  private:
-  void add(const ContactPoint* points, int count, int shape, world::ObjectId object, SurfaceKind surface,
-           std::vector<BodyContact>& out, int& dropped) const;
-
   const CollisionModel& model_;
   const ContactWorld& world_;
   std::vector<ShapeGeometry> geometry_;
   double bounding_radius_m_ = 0.0;
-  std::vector<std::vector<Vec3>> placed_;  ///< per shape: vertices in W (scratch)
-  std::vector<std::uint32_t> stamps_;
-  std::uint32_t stamp_ = 0;
-  std::vector<ContactPoint> pair_scratch_;
 };
 
 template <class Visit>
-void ContactWorld::for_each_candidate(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& stamps,
-                                      std::uint32_t stamp, Visit&& visit) const {
+void ContactWorld::for_each_candidate(const Vec3& lo, const Vec3& hi, Visit&& visit) const {
   if (nx_ == 0) return;
   const int i0 = std::max(0, static_cast<int>(std::floor((lo.x() - x0_) / cell_)));
   const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((hi.x() - x0_) / cell_)));
@@ -105,9 +115,9 @@ void ContactWorld::for_each_candidate(const Vec3& lo, const Vec3& hi, std::vecto
       const auto cell = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
       for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
         const std::uint32_t t = cell_items_[k];
-        if (stamps[t] == stamp) continue;
-        stamps[t] = stamp;
         const Vec3& tlo = tri_lo_[t];
+        // Visited already in an earlier cell of this query (the build's cell range).
+        if ((i > i0 && cell_index(tlo.x(), x0_, nx_) < i) || (j > j0 && cell_index(tlo.y(), y0_, ny_) < j)) continue;
         const Vec3& thi = tri_hi_[t];
         if (tlo.x() > hi.x() || thi.x() < lo.x() || tlo.y() > hi.y() || thi.y() < lo.y() || tlo.z() > hi.z() ||
             thi.z() < lo.z()) {

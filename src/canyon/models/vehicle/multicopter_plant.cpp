@@ -1,7 +1,10 @@
 #include "canyon/models/vehicle/multicopter_plant.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <type_traits>
 
 #include <fmt/format.h>
 
@@ -32,9 +35,9 @@ WorldParams read_world(config::MapReader& w) {
 }
 
 /// A registry variable viewing plant data (kState/kOutput/kInput; parameters are declared).
-runtime::Variable view(std::string path, runtime::ScalarType type, runtime::VariableKind kind, std::string unit,
+runtime::VariableSpec view(std::string path, runtime::ScalarType type, runtime::VariableKind kind, std::string unit,
                        std::string description, double min, double max, bool writable, void* data) {
-  runtime::Variable v;
+  runtime::VariableSpec v;
   v.path = std::move(path);
   v.type = type;
   v.kind = kind;
@@ -46,6 +49,12 @@ runtime::Variable view(std::string path, runtime::ScalarType type, runtime::Vari
   v.data = data;
   return v;
 }
+
+/// A contact detector shared by the plants of one vehicle description (a resource).
+struct SharedDetector {
+  std::shared_ptr<const VehicleDescription> description;
+  std::shared_ptr<const contact::ContactDetector> detector;
+};
 
 /// Object id meaning "touching nothing" in MulticopterPlant::touching_.
 constexpr world::ObjectId kNoTouch = contact::kAnalyticGround - 1;
@@ -188,6 +197,8 @@ void MulticopterPlant::read_contact(config::MapReader& c, const runtime::ModuleS
       c.optional<int>("velocity_iterations", solver_params_.velocity_iterations, {.min = 1, .max = 1000});
   solver_params_.position_iterations =
       c.optional<int>("position_iterations", solver_params_.position_iterations, {.min = 1, .max = 1000});
+  solver_params_.velocity_tolerance_mps = c.optional<double>(
+      "velocity_tolerance_mps", solver_params_.velocity_tolerance_mps, {.min = 0.0, .max = 0.01, .min_exclusive = true});
   config::MapReader surfaces = c.optional_map("surfaces");
   for (int k = 0; k < contact::kSurfaceKinds; ++k) {
     contact::Material& m = surfaces_[static_cast<std::size_t>(k)];
@@ -208,6 +219,7 @@ void MulticopterPlant::read_contact(config::MapReader& c, const runtime::ModuleS
                                    "use world: {earth: flat} or contact: {enabled: false}");
   }
   world_resource_ = spec.resources != nullptr ? spec.resources->find<world::World>("world") : nullptr;
+  resources_ = spec.resources;
   // One broad-phase grid per world, shared by every vehicle of the simulation.
   if (spec.resources != nullptr) {
     std::shared_ptr<contact::ContactWorld> shared = spec.resources->share<contact::ContactWorld>("contact_world");
@@ -304,12 +316,21 @@ void MulticopterPlant::initialize(const runtime::InitContext&) {
     for (const auto& o : collision_model.pair_overrides) {
       pair_table_[static_cast<std::size_t>(o.material)][static_cast<std::size_t>(o.surface)] = o.properties;
     }
-    detector_ = std::make_unique<contact::ContactDetector>(collision_model, *contact_world_);
+    // One detector (the shapes prepared for the narrow phase) per vehicle description and
+    // contact world, shared through the resources like the contact world.
+    // The entry holds the description too, so the address in its key is never reused.
+    const std::string key = fmt::format("contact_detector@{}", static_cast<const void*>(&collision_model));
+    std::shared_ptr<SharedDetector> shared = resources_ != nullptr ? resources_->share<SharedDetector>(key) : nullptr;
+    if (!shared || &shared->detector->world() != contact_world_.get()) {
+      shared = std::make_shared<SharedDetector>(
+          SharedDetector{vehicle_, std::make_shared<contact::ContactDetector>(collision_model, *contact_world_)});
+      if (resources_ != nullptr) resources_->put(key, shared);
+    }
+    detector_ = shared->detector;
     solver_.emplace(solver_params_);
-    solver_->reserve(contact::kMaxBodyContacts);
-    contacts_.reserve(contact::kMaxBodyContacts);
-    solver_contacts_.reserve(contact::kMaxBodyContacts);
-    impulses_.resize(contact::kMaxBodyContacts);
+    const auto capacity = static_cast<std::size_t>(contact::contact_capacity(collision_model));
+    contacts_.reserve(capacity);
+    contact_forces_.reserve(capacity);
     touching_.assign(collision().shapes.size(), kNoTouch);
     // A vehicle that starts resting on a surface (or slightly in it) settles without an
     // impact event: the initial contacts count as already touching.
@@ -322,28 +343,73 @@ void MulticopterPlant::initialize(const runtime::InitContext&) {
   publish_truth();
 }
 
+namespace {
+
+/// Per-thread working memory of one contact step (detected contacts, solver input and
+/// output), so that a plant keeps only its persistent contacts (docs/models/contact.md,
+/// "Memory"). Fixed size and trivially destructible: it lives in the thread's static TLS
+/// block, never on the heap.
+struct ContactStepScratch {
+  std::array<contact::BodyContact, contact::kMaxBodyContacts> detected;
+  std::array<contact::SolverContact, contact::kMaxBodyContacts> solver;
+  std::array<contact::ContactImpulse, contact::kMaxBodyContacts> impulses;
+};
+static_assert(std::is_trivially_destructible_v<ContactStepScratch>);
+static_assert(contact::kMaxBodyContacts <= static_cast<int>(contact::kMaxSolverContacts));
+thread_local ContactStepScratch t_contact_scratch;
+
+/// A contact persists from the previous step when the same shape touches within this
+/// distance of where it touched before, in body axes, with a normal within ~8 deg
+/// (Bullet's persistent-manifold matching; its default breaking threshold is 2 cm).
+constexpr double kPersistDistanceM = 0.005;
+constexpr double kPersistNormalCos = 0.99;
+
+}  // namespace
+
 void MulticopterPlant::resolve_contacts(double time_s, double h) {
   const RigidBodyState rb = model_->rigid_body(x_);
   const Mat3 R_WB = rb.q_WB.toRotationMatrix();
-  dropped_contacts_ += detector_->detect(airframe_position_W(rb.p_W, R_WB), R_WB, contacts_);
-  const std::size_t n = contacts_.size();
+  const Vec3 origin_W = airframe_position_W(rb.p_W, R_WB);
+  ContactStepScratch& scratch = t_contact_scratch;
+  std::size_t n = 0;
+  dropped_contacts_ += detector_->detect(origin_W, R_WB, scratch.detected, n);
   contact_count_ = static_cast<int>(n);
   in_contact_ = n > 0;
   normal_force_N_ = 0.0;
   if (n == 0) {
     std::fill(touching_.begin(), touching_.end(), kNoTouch);
+    contacts_.clear();
+    contact_forces_.clear();
+    last_solve_ = {};
     return;
   }
-  solver_contacts_.clear();
-  for (const contact::BodyContact& c : contacts_) {
+  // Solver input, warm-started from the previous step's contact forces where a contact
+  // persists (each previous contact warms at most one new one).
+  std::uint64_t used[(contact::kMaxBodyContacts + 63) / 64] = {};
+  for (std::size_t i = 0; i < n; ++i) {
+    const contact::BodyContact& c = scratch.detected[i];
     const auto material = static_cast<std::size_t>(collision().shapes[static_cast<std::size_t>(c.shape)].material);
-    solver_contacts_.push_back({c.geometry.point_W, c.geometry.normal_W, c.geometry.depth_m,
-                                pair_table_[material][static_cast<std::size_t>(c.surface)]});
+    contact::SolverContact& sc = scratch.solver[i];
+    sc = {c.geometry.point_W, c.geometry.normal_W, c.geometry.depth_m,
+          pair_table_[material][static_cast<std::size_t>(c.surface)]};
+    const Vec3 point_B = R_WB.transpose() * (c.geometry.point_W - origin_W);
+    for (std::size_t j = 0; j < contacts_.size(); ++j) {
+      const contact::BodyContact& p = contacts_[j];
+      if (p.shape != c.shape || (used[j / 64] >> (j % 64) & 1U) != 0) continue;
+      if (p.geometry.normal_W.dot(c.geometry.normal_W) < kPersistNormalCos) continue;
+      const Vec3 previous_B = contacts_R_WB_.transpose() * (p.geometry.point_W - contacts_origin_W_);
+      if ((previous_B - point_B).squaredNorm() > kPersistDistanceM * kPersistDistanceM) continue;
+      used[j / 64] |= std::uint64_t{1} << (j % 64);
+      sc.warm_normal_Ns = contact_forces_[j].normal_N * h;
+      sc.warm_friction_W_Ns = contact_forces_[j].friction_W_N * h;
+      break;
+    }
   }
   const MassProperties& mp = model_->mass_properties();
   contact::ContactBody body{mp.mass_kg, mp.inertia_inv, rb.p_W, rb.q_WB, rb.v_W, rb.w_B};
   const double kinetic_energy_J = kinetic_energy(mp, rb);
-  solver_->solve(body, solver_contacts_, h, std::span<contact::ContactImpulse>(impulses_.data(), n));
+  const std::span<contact::ContactImpulse> impulses(scratch.impulses.data(), n);
+  last_solve_ = solver_->solve(body, std::span<const contact::SolverContact>(scratch.solver.data(), n), h, impulses);
   x_.segment<3>(0) = body.p_W;
   x_.segment<3>(3) = body.v_W;
   x_[6] = body.q_WB.w();
@@ -351,9 +417,16 @@ void MulticopterPlant::resolve_contacts(double time_s, double h) {
   x_[8] = body.q_WB.y();
   x_[9] = body.q_WB.z();
   x_.segment<3>(10) = body.w_B;
+  // Keep what fits of this step's contacts for the next warm start and for contacts().
+  const std::size_t kept = std::min(n, contacts_.capacity());
+  contacts_.assign(scratch.detected.begin(), scratch.detected.begin() + static_cast<std::ptrdiff_t>(kept));
+  contact_forces_.resize(kept);
+  contacts_origin_W_ = origin_W;
+  contacts_R_WB_ = R_WB;
   for (std::size_t i = 0; i < n; ++i) {
-    normal_force_N_ += impulses_[i].normal_impulse_Ns / h;
-    contact_impulse_W_Ns_ += impulses_[i].normal_impulse_Ns * contacts_[i].geometry.normal_W + impulses_[i].friction_impulse_W;
+    normal_force_N_ += impulses[i].normal_impulse_Ns / h;
+    contact_impulse_W_Ns_ += impulses[i].normal_impulse_Ns * scratch.detected[i].geometry.normal_W + impulses[i].friction_impulse_W;
+    if (i < kept) contact_forces_[i] = {impulses[i].normal_impulse_Ns / h, impulses[i].friction_impulse_W / h};
   }
 
   // Impacts: a shape that starts touching an object (seed: "collision objects").
@@ -361,10 +434,10 @@ void MulticopterPlant::resolve_contacts(double time_s, double h) {
     double speed = -1.0;
     world::ObjectId object = kNoTouch;
     for (std::size_t i = 0; i < n; ++i) {
-      if (static_cast<std::size_t>(contacts_[i].shape) != s) continue;
-      if (impulses_[i].approach_speed_mps > speed) {
-        speed = impulses_[i].approach_speed_mps;
-        object = contacts_[i].object;
+      if (static_cast<std::size_t>(scratch.detected[i].shape) != s) continue;
+      if (impulses[i].approach_speed_mps > speed) {
+        speed = impulses[i].approach_speed_mps;
+        object = scratch.detected[i].object;
       }
     }
     const bool new_touch = object != kNoTouch && touching_[s] != object;
@@ -386,6 +459,40 @@ void MulticopterPlant::resolve_contacts(double time_s, double h) {
       if (stop_on_crash_) request_stop(fmt::format("crash: shape '{}' at {:.2f} m/s", collision().shapes[s].name, speed));
     }
   }
+}
+
+double MulticopterPlant::contact_bounding_radius_m() const {
+  if (!detector_) return 0.0;
+  // Shapes sit about the airframe CG; the state's reference point is the combined CG.
+  return detector_->bounding_radius_m() + model_->cg_offset_B().norm();
+}
+
+contact::ContactBody MulticopterPlant::contact_body() const {
+  const RigidBodyState rb = model_->rigid_body(x_);
+  const MassProperties& mp = model_->mass_properties();
+  return {mp.mass_kg, mp.inertia_inv, rb.p_W, rb.q_WB, rb.v_W, rb.w_B};
+}
+
+Vec3 MulticopterPlant::collision_origin_W() const {
+  const RigidBodyState rb = model_->rigid_body(x_);
+  return airframe_position_W(rb.p_W, rb.q_WB.toRotationMatrix());
+}
+
+void MulticopterPlant::apply_contact_response(const contact::ContactBody& body) {
+  x_.segment<3>(0) = body.p_W;
+  x_.segment<3>(3) = body.v_W;
+  x_[6] = body.q_WB.w();
+  x_[7] = body.q_WB.x();
+  x_[8] = body.q_WB.y();
+  x_[9] = body.q_WB.z();
+  x_.segment<3>(10) = body.w_B;
+  publish_truth();
+}
+
+void MulticopterPlant::record_vehicle_collision(std::string event, double normal_speed_mps) {
+  ++impacts_;
+  max_impact_speed_mps_ = std::max(max_impact_speed_mps_, normal_speed_mps);
+  pending_events_.push_back(std::move(event));
 }
 
 void MulticopterPlant::publish_truth() { model_->fill_truth(x_, outputs_, truth_.value()); }

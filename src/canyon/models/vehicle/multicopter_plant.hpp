@@ -27,7 +27,7 @@
 ///   contact: {enabled (default false; needs the vehicle file's `collision:` section),
 ///             crash_speed_mps, on_crash: stop|continue, impact_event_speed_mps,
 ///             bounce_speed_mps, penetration_slop_m, velocity_iterations,
-///             position_iterations, surfaces: {ground|building|obstacle|power_line|actor:
+///             position_iterations, velocity_tolerance_mps, surfaces: {ground|building|obstacle|power_line|actor:
 ///             {restitution, static_friction, kinetic_friction}}} (docs/models/contact.md)
 /// Resources: `world` (models::world::World), optional: without it the ground is z = 0.
 ///   `vehicle_catalog` (VehicleCatalog), optional: the vehicle file is parsed once per
@@ -75,6 +75,27 @@ class MulticopterPlant final : public runtime::Module {
   /// The truth message as published after the last step.
   const msg::VehicleTruth& truth() const { return truth_.value(); }
   bool crashed() const { return crashed_; }
+  /// Steps taken so far.
+  std::int64_t steps() const { return steps_; }
+  /// What the last contact solve took (sweeps; zero without contacts).
+  const contact::SolveStats& last_contact_solve() const { return last_solve_; }
+
+  // Vehicle-vehicle contact (sim/vehicle_contact_hook.hpp): read and applied between ticks
+  // only, with no module running.
+  /// Collision volumes about the airframe CG; null when contact is off.
+  const contact::CollisionModel* collision_model() const { return contact_enabled_ ? &collision() : nullptr; }
+  /// Radius of a sphere about the CG enclosing every collision volume [m] (0: contact off).
+  double contact_bounding_radius_m() const;
+  /// Mass properties about the combined CG and the rigid-body state, world ENU.
+  contact::ContactBody contact_body() const;
+  /// Where the collision volumes are placed from (the airframe CG), world ENU [m].
+  Vec3 collision_origin_W() const;
+  /// Continues the state with `body`'s pose and motion (a contact response computed
+  /// between ticks); the next step integrates from it. Republishes the truth.
+  void apply_contact_response(const contact::ContactBody& body);
+  /// Records a collision with another vehicle at `normal_speed_mps`: an impact (counted
+  /// like an impact with the world) and the event text.
+  void record_vehicle_collision(std::string event, double normal_speed_mps);
 
  protected:
   void register_states(runtime::Registry& reg, const std::string& prefix) override;
@@ -156,13 +177,25 @@ class MulticopterPlant final : public runtime::Module {
   std::array<contact::Material, contact::kSurfaceKinds> surfaces_;
   contact::ContactSolverParams solver_params_;
   const world::World* world_resource_ = nullptr;
+  runtime::Resources* resources_ = nullptr;  ///< the simulation's, or null
   std::shared_ptr<const contact::ContactWorld> contact_world_;
   std::vector<std::array<contact::PairProperties, contact::kSurfaceKinds>> pair_table_;
-  std::unique_ptr<contact::ContactDetector> detector_;
-  std::optional<contact::ContactSolver> solver_;  ///< with contact only (its rows take ~43 kB)
+  /// Shared by the plants of one vehicle description in one simulation (it is const while
+  /// stepping; its scratch is per thread).
+  std::shared_ptr<const contact::ContactDetector> detector_;
+  std::optional<contact::ContactSolver> solver_;  ///< with contact only (parameters; rows are per thread)
+  /// The last step's contacts (at most contact::contact_capacity of the shapes; the rest
+  /// are solved but not kept) and the mean forces they carried, the warm start of the
+  /// next solve (docs/models/contact.md, "Resting contact is cheap").
   std::vector<contact::BodyContact> contacts_;
-  std::vector<contact::SolverContact> solver_contacts_;
-  std::vector<contact::ContactImpulse> impulses_;
+  struct ContactForce {
+    double normal_N = 0.0;
+    Vec3 friction_W_N = Vec3::Zero();
+  };
+  std::vector<ContactForce> contact_forces_;
+  Vec3 contacts_origin_W_ = Vec3::Zero();  ///< airframe CG and attitude where contacts_ were found
+  Mat3 contacts_R_WB_ = Mat3::Identity();
+  contact::SolveStats last_solve_;
   std::vector<world::ObjectId> touching_;  ///< per shape: object touched last step, or kNoTouch
   std::array<ImpactRecord, kMaxPendingImpacts> pending_impacts_{};
   int pending_impact_count_ = 0;

@@ -27,14 +27,14 @@ Final fly(const std::vector<std::string>& sets, int workers = 1) {
   EXPECT_EQ(sim->run(), RunStatus::kCompleted);
   const auto& reg = sim->scheduler().registry();
   const auto read = [&](const char* path) { return reg.find(path)->read(); };
-  return {read("gps.fix.valid"),
-          read("gps.fix.satellites_used"),
-          read("gps.fix.satellites_visible"),
-          read("gps.fix.position_enu_m.x"),
-          read("gps.fix.position_enu_m.y"),
+  return {read("uav1.gps.fix.valid"),
+          read("uav1.gps.fix.satellites_used"),
+          read("uav1.gps.fix.satellites_visible"),
+          read("uav1.gps.fix.position_enu_m.x"),
+          read("uav1.gps.fix.position_enu_m.y"),
           read("uav1.truth.position_enu_m.x"),
           read("uav1.truth.position_enu_m.y"),
-          read("gps.fix.hdop")};
+          read("uav1.gps.fix.hdop")};
 }
 
 // In the street at 10 m the buildings hide part of the sky; above the roofs (70 m) every
@@ -42,8 +42,8 @@ Final fly(const std::vector<std::string>& sets, int workers = 1) {
 // (the NLOS bias is metres to tens of metres, not hundreds).
 TEST(GnssScenario, CanyonHidesSatellitesThatTheRoofsSee) {
   const Final street = fly({});
-  const Final roof = fly({"modules.uav1.params.initial.position_enu_m=[0,50,70]",
-                          "modules.panel.params.targets.altitude_m=70"});
+  const Final roof = fly({"vehicles.uav1.position_enu_m=[0,50,70]",
+                          "templates.s1000.modules.panel.params.targets.altitude_m=70"});
   ASSERT_EQ(street.valid, 1.0);
   ASSERT_EQ(roof.valid, 1.0);
   EXPECT_LT(street.used, street.visible);

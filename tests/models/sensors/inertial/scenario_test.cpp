@@ -35,48 +35,49 @@ scenario: {name: sensors_hover, duration_s: 2.0}
 rate_groups:
   imu: {rate_hz: 200}
   slow: {rate_hz: 50, offset_ticks: 1}
-modules:
-  uav1:
-    params:
-      initial: {position_enu_m: [0.0, 0.0, 30.0]}
-  panel:
-    type: autopilot_panel
-    rate_group: flight
-    params:
-      modes: {lat: LATMODE_GNDSPDHOLD, lon: LONMODE_GNDSPDHOLD, hdg: HDGMODE_HDG_CMD, thr: THRMODE_ALT_AGL_HOLD}
-      targets: {heading_deg: 0.0, altitude_m: 30.0, forward_speed_mps: 0.0, lateral_speed_mps: 0.0}
-  imu:
-    type: imu
-    rate_group: imu
-    params: {preset: data/sensors/imu/icm20602.yaml, position_flu_m: [0.1, 0.0, 0.05]}
-  imu2:
-    type: imu
-    rate_group: imu
-    params: {preset: data/sensors/imu/icm20602.yaml}
-  baro:
-    type: barometer
-    rate_group: slow
-    params: {preset: data/sensors/baro/ms5611.yaml}
-  mag:
-    type: magnetometer
-    rate_group: slow
-    params: {noise_sigma_uT: 0.3}
-  battery:
-    type: battery_monitor
-    rate_group: slow
-    params: {voltage: {noise_sigma_V: 0.01}, current: {noise_sigma_A: 0.1}}
-  esc:
-    type: motor_telemetry
-    rate_group: flight
-    params: {motors: 8, speed: {noise_sigma_rpm: 5}}
-connections:
-  fcs.autopilot: panel.autopilot
-  imu.truth: uav1.truth
-  imu2.truth: uav1.truth
-  baro.truth: uav1.truth
-  mag.truth: uav1.truth
-  battery.truth: uav1.truth
-  esc.truth: uav1.truth
+vehicles:
+  uav1: {template: s1000, position_enu_m: [0.0, 0.0, 30.0]}
+templates:
+  s1000:
+    modules:
+      panel:
+        type: autopilot_panel
+        rate_group: flight
+        params:
+          modes: {lat: LATMODE_GNDSPDHOLD, lon: LONMODE_GNDSPDHOLD, hdg: HDGMODE_HDG_CMD, thr: THRMODE_ALT_AGL_HOLD}
+          targets: {heading_deg: 0.0, altitude_m: 30.0, forward_speed_mps: 0.0, lateral_speed_mps: 0.0}
+      imu:
+        type: imu
+        rate_group: imu
+        params: {preset: data/sensors/imu/icm20602.yaml, position_flu_m: [0.1, 0.0, 0.05]}
+      imu2:
+        type: imu
+        rate_group: imu
+        params: {preset: data/sensors/imu/icm20602.yaml}
+      baro:
+        type: barometer
+        rate_group: slow
+        params: {preset: data/sensors/baro/ms5611.yaml}
+      mag:
+        type: magnetometer
+        rate_group: slow
+        params: {noise_sigma_uT: 0.3}
+      battery:
+        type: battery_monitor
+        rate_group: slow
+        params: {voltage: {noise_sigma_V: 0.01}, current: {noise_sigma_A: 0.1}}
+      esc:
+        type: motor_telemetry
+        rate_group: flight
+        params: {motors: 8, speed: {noise_sigma_rpm: 5}}
+    connections:
+      fcs.autopilot: panel.autopilot
+      imu.truth: self.truth
+      imu2.truth: self.truth
+      baro.truth: self.truth
+      mag.truth: self.truth
+      battery.truth: self.truth
+      esc.truth: self.truth
 )";
 
 std::unique_ptr<sim::Simulation> build(std::optional<std::uint64_t> seed = std::nullopt,
@@ -98,13 +99,13 @@ double read(sim::Simulation& s, const std::string& path) {
   return v->read();
 }
 
-const std::vector<std::string> kOutputs = {"imu.measurement.specific_force_mps2.z",
-                                           "imu.measurement.angular_rate_radps.x",
-                                           "imu2.measurement.specific_force_mps2.z",
-                                           "baro.measurement.pressure_altitude_m",
-                                           "mag.measurement.field_T.z",
-                                           "battery.measurement.current_A",
-                                           "esc.measurement.speed_radps[0]"};
+const std::vector<std::string> kOutputs = {"uav1.imu.measurement.specific_force_mps2.z",
+                                           "uav1.imu.measurement.angular_rate_radps.x",
+                                           "uav1.imu2.measurement.specific_force_mps2.z",
+                                           "uav1.baro.measurement.pressure_altitude_m",
+                                           "uav1.mag.measurement.field_T.z",
+                                           "uav1.battery.measurement.current_A",
+                                           "uav1.esc.measurement.speed_radps[0]"};
 
 std::vector<double> record(std::uint64_t seed) {
   auto s = build(seed);
@@ -121,21 +122,21 @@ std::vector<double> record(std::uint64_t seed) {
 TEST(SensorScenario, SensorsFollowTheHoveringVehicle) {
   auto s = build();
   for (int k = 0; k < 2000; ++k) s->step();
-  for (const char* m : {"imu", "imu2", "baro", "mag", "battery", "esc"}) {
+  for (const char* m : {"uav1.imu", "uav1.imu2", "uav1.baro", "uav1.mag", "uav1.battery", "uav1.esc"}) {
     EXPECT_EQ(read(*s, std::string(m) + ".measurement.valid"), 1.0) << m;
   }
   // Hover: the accelerometer reads about +g along body z (the ICM-20602's turn-on bias is
   // 25 mg 1-sigma, noise 100 ug/sqrt(Hz): 0.1 g is over 4 sigma).
-  EXPECT_NEAR(read(*s, "imu.measurement.specific_force_mps2.z"), 9.81, 1.0);
+  EXPECT_NEAR(read(*s, "uav1.imu.measurement.specific_force_mps2.z"), 9.81, 1.0);
   // The barometer's pressure altitude: 30 m plus the MS5611's 1.5 mbar turn-on offset
   // (1 sigma, 12.5 m at sea level): within 4 sigma.
-  EXPECT_NEAR(read(*s, "baro.measurement.pressure_altitude_m"),
+  EXPECT_NEAR(read(*s, "uav1.baro.measurement.pressure_altitude_m"),
               read(*s, "uav1.truth.altitude_msl_m"), 50.0);
-  EXPECT_GT(read(*s, "battery.measurement.current_A"), 1.0);
-  EXPECT_NEAR(read(*s, "esc.measurement.speed_radps[0]"),
+  EXPECT_GT(read(*s, "uav1.battery.measurement.current_A"), 1.0);
+  EXPECT_NEAR(read(*s, "uav1.esc.measurement.speed_radps[0]"),
               read(*s, "uav1.truth.rotor_speed_radps[0]"), 5.0);
   // The magnetometer's default field (IGRF-13 dipole at the scenario origin) is tens of uT.
-  const double bz = read(*s, "mag.measurement.field_T.z");
+  const double bz = read(*s, "uav1.mag.measurement.field_T.z");
   EXPECT_GT(std::abs(bz), 10e-6);
   EXPECT_LT(std::abs(bz), 70e-6);
 }
@@ -145,7 +146,7 @@ TEST(SensorScenario, SensorsFollowTheHoveringVehicle) {
 // (w_k+1 - w_k) / dt = (a_k + a_k+1) / 2 + O(dt^2), here while the controller damps an
 // initial tumble.
 TEST(SensorScenario, TruthAngularAccelerationIsTheRateDerivative) {
-  auto s = build(std::nullopt, {"modules.uav1.params.initial.body_rate_dps=[20.0, -10.0, 30.0]"});
+  auto s = build(std::nullopt, {"vehicles.uav1.modules.self.params.initial.body_rate_dps=[20.0, -10.0, 30.0]"});
   const char* axis[] = {"x", "y", "z"};
   double max_a = 0.0, max_err = 0.0;
   s->step();
