@@ -15,8 +15,8 @@
 // The fleet benchmarks build the scenario (not timed), run the first kWarmupS simulated
 // seconds (not timed: every vehicle takes off), then time `timed_s` more seconds of flight
 // in wall-clock time (the workers are other threads). Counters: realtime_factor =
-// simulated / wall seconds, vehicles, memory_per_vehicle_kB = resident memory the built and
-// initialised simulation added, per vehicle.
+// simulated / wall seconds, vehicles, memory_per_vehicle_kB = heap the built and initialised
+// simulation holds (world and city included), per vehicle.
 
 #include <benchmark/benchmark.h>
 
@@ -28,7 +28,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
+#include <malloc.h>
 
 #include "canyon/core/random.hpp"
 #include "canyon/models/fleet/separation.hpp"
@@ -126,12 +126,11 @@ const std::filesystem::path kRoot = CANYON_SOURCE_DIR;
 /// departure) and climb out of the streets.
 constexpr double kWarmupS = 8.0;
 
-/// Resident set size of this process [kB] (/proc/self/statm).
-double resident_kB() {
-  std::ifstream statm("/proc/self/statm");
-  long pages_total = 0, pages_resident = 0;
-  statm >> pages_total >> pages_resident;
-  return static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1024.0;
+/// Heap in use by this process [kB] (glibc mallinfo2: small blocks and mmapped ones): what
+/// the simulation holds while it exists, independent of what earlier iterations freed.
+double heap_in_use_kB() {
+  const struct mallinfo2 m = mallinfo2();
+  return static_cast<double>(m.uordblks + m.hblkhd) / 1024.0;
 }
 
 /// The stress scenario resized to `vehicles` (crossings share them, closer together when
@@ -160,12 +159,12 @@ void run_fleet(benchmark::State& state, bool full_navigation) {
   options.workers = workers;
   double simulated = 0.0, wall = 0.0, memory_kB = 0.0;
   for (auto _ : state) {
-    const double before_kB = resident_kB();
+    const double before_kB = heap_in_use_kB();
     auto sim = canyon::sim::Simulation::from_string(fleet_yaml(vehicles, full_navigation),
                                                     (kRoot / "scenarios/fleet/bench.yaml").string(), options, factory);
     const std::int64_t warmup = sim->scheduler().ticks_for(kWarmupS);
     while (sim->scheduler().tick() < warmup) sim->step();
-    memory_kB = resident_kB() - before_kB;
+    memory_kB = heap_in_use_kB() - before_kB;
     const std::int64_t end = warmup + sim->scheduler().ticks_for(timed_s);
     const auto t0 = std::chrono::steady_clock::now();
     while (sim->scheduler().tick() < end) sim->step();

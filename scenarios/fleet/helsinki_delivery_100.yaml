@@ -4,8 +4,9 @@
 # other site, cruising at a seeded 80-110 m AGL (the tallest building of the extract,
 # the cathedral's dome, is 70 m), at 10 m/s, and land there. Every vehicle flies on its own
 # navigation suite (IMU, barometer, magnetometer, a GPS + Galileo receiver whose satellites
-# the real buildings block and reflect, the INS/GNSS EKF); cars and pedestrians move on
-# the OSM streets. The separation monitor counts losses of well clear and NMACs.
+# the real buildings block and reflect, the INS/GNSS EKF). The squares are the drones'
+# pads, so no cars or pedestrians (the default scenario has them). Arrivals land on the
+# destination's pads in turn. The separation monitor counts losses of well clear and NMACs.
 #
 #   ./build/bin/canyon run scenarios/fleet/helsinki_delivery_100.yaml --out out/helsinki_delivery
 #   ./build/bin/canyon plot out/helsinki_delivery     # fleet_tracks.png over the city
@@ -21,12 +22,11 @@ include:
 scenario:
   name: helsinki_delivery_100
   description: 100 S1000 deliveries between squares of central Helsinki (OSM), each on its own INS/GNSS
-  duration_s: 330.0
+  duration_s: 420.0
   workers: 2
 world:
   # The origin stays the desktop fragment's (60.1699 N, 24.9384 E, 20 m), inside the map.
   city: {source: data/cities/helsinki_center_2019.osm.pbf}
-  traffic: {cars: 40, pedestrians: 80, seed: 1, update_rate_hz: 50}
 templates:
   s1000:
     connections:

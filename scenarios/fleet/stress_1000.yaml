@@ -20,7 +20,7 @@ include:
 scenario:
   name: fleet_stress_1000
   description: 1,000 S1000s on truth navigation between the street crossings of the default city
-  duration_s: 240.0
+  duration_s: 300.0
   workers: 2
 # The 81 street crossings of the default city (streets every 110 m, 20 m wide; generated
 # as x{i}y{j} = [-440 + 110 i, -440 + 110 j] m, local ENU).

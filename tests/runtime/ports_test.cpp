@@ -86,8 +86,8 @@ TEST(Ports, ModuleDeclaresNamedTypedPorts) {
   EXPECT_EQ(g.find_input("u")->type(), std::type_index(typeid(double)));
   EXPECT_FALSE(g.find_input("u")->connected());
   EXPECT_EQ(&g.find_output("y")->owner(), &g);
-  ASSERT_EQ(g.parameter_specs().size(), 1u);
-  EXPECT_EQ(g.parameter_specs()[0].name, "gain");
+  ASSERT_EQ(g.parameters().size(), 1u);
+  EXPECT_EQ(g.parameters()[0].spec->name, "gain");
 }
 
 TEST(Ports, ParameterOutsideItsRangeIsRejectedAtDeclaration) {

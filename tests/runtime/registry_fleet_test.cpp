@@ -80,6 +80,12 @@ TEST_F(RegistryFleet, BytesAndVariablesPerTruthNavigationS1000StayWithinBudget) 
               static_cast<double>(bytes) / static_cast<double>(reg.all().size()));
   RecordProperty("registry_bytes_per_vehicle", static_cast<int>(per_vehicle));
   RecordProperty("registry_variables_per_vehicle", static_cast<int>(variables));
+  // For comparison (not the registry's): what the modules keep of their declared
+  // parameters (the specs themselves are interned for the process).
+  std::size_t parameter_bytes = 0;
+  for (const auto& m : modules) parameter_bytes += m->parameters().capacity() * sizeof(Module::DeclaredParameter);
+  std::printf("modules' parameter bookkeeping: %.2f kB per vehicle\n",
+              static_cast<double>(parameter_bytes) / n_ / 1024.0);
   // Nothing lost: the same variables as the simulation's own registry, in the same order.
   ASSERT_EQ(reg.all().size(), sim_->scheduler().registry().all().size());
   EXPECT_GT(variables, 500.0);  // every field of every port, parameters and states

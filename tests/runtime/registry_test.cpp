@@ -293,6 +293,72 @@ TEST(Fields, ScalarAndVectorValuesAtTheTopLevel) {
   EXPECT_EQ(reg.all().size(), 6u);
 }
 
+// The registry stores a variable as three pointers and interns the rest (registry.hpp);
+// each variable still answers with its own path, owner, range and value.
+TEST(Registry, VariablesOfIdenticalVehiclesShareMetadataButKeepTheirOwnPathOwnerAndValue) {
+  Registry reg;
+  double a = 1.0, b = 2.0, top = 3.0;
+  const int owner_a = 0, owner_b = 0;
+  reg.set_owner(&owner_a);
+  reg.add("uav1.fcs.gain", ScalarType::kDouble, VariableKind::kParameter, "1/s", "roll gain", true, &a, 0.0, 10.0);
+  reg.set_owner(&owner_b);
+  reg.add("uav2.fcs.gain", ScalarType::kDouble, VariableKind::kParameter, "1/s", "roll gain", true, &b, 0.0, 10.0);
+  reg.set_owner(nullptr);
+  reg.add(VariableSpec{.path = "wind", .kind = VariableKind::kState, .unit = "m/s", .data = &top});  // no '.'
+  const Variable* v1 = reg.find("uav1.fcs.gain");
+  const Variable* v2 = reg.find("uav2.fcs.gain");
+  ASSERT_NE(v1, nullptr);
+  ASSERT_NE(v2, nullptr);
+  EXPECT_EQ(v1->path(), "uav1.fcs.gain");
+  EXPECT_EQ(v2->path(), "uav2.fcs.gain");
+  EXPECT_EQ(v1->owner(), &owner_a);
+  EXPECT_EQ(v2->owner(), &owner_b);
+  EXPECT_EQ(v2->unit(), "1/s");
+  EXPECT_EQ(v2->description(), "roll gain");
+  EXPECT_EQ(v2->max(), 10.0);
+  EXPECT_EQ(v1->unit().data(), v2->unit().data()) << "one copy of the metadata";
+  reg.write("uav2.fcs.gain", 4.0);
+  EXPECT_EQ(a, 1.0);
+  EXPECT_EQ(b, 4.0);
+  EXPECT_THROW(reg.write("uav1.fcs.gain", 11.0), InputError);
+  EXPECT_EQ(reg.find("wind")->path(), "wind");
+  EXPECT_EQ(reg.find("wind")->read(), 3.0);
+  EXPECT_EQ(reg.find("wind")->owner(), nullptr);
+  EXPECT_EQ(reg.find("win"), nullptr);
+  EXPECT_EQ(reg.find("wind."), nullptr);
+  EXPECT_EQ(reg.find("uav1"), nullptr);
+  EXPECT_EQ(reg.find(""), nullptr);
+  EXPECT_THAT(paths(reg.match("wind*")), ElementsAre("wind"));
+  EXPECT_TRUE(reg.match("wind.*").empty());
+  EXPECT_THAT(paths(reg.match("*")), ElementsAre("uav1.fcs.gain", "uav2.fcs.gain", "wind"));
+}
+
+// `match` visits only the variables of a literal first segment; a segment registered in
+// several runs (a vehicle's modules between others) still comes back in registration order.
+TEST(Registry, MatchUnderALiteralFirstSegmentKeepsRegistrationOrderAcrossRuns) {
+  Registry reg;
+  std::vector<double> d(400);
+  std::vector<std::string> expected;
+  for (int i = 0; i < 400; ++i) {  // enough to grow the index several times
+    const std::string path = (i % 3 == 0 ? "uav1" : i % 3 == 1 ? "uav2" : "uav10") + std::string(".m") +
+                             std::to_string(i / 7) + ".x" + std::to_string(i);
+    reg.add(path, ScalarType::kDouble, VariableKind::kOutput, "", "", false, &d[static_cast<std::size_t>(i)]);
+    if (i % 3 == 0 && path.find(".m1") != std::string::npos) expected.push_back(path);
+  }
+  ASSERT_EQ(reg.all().size(), 400u);
+  std::size_t index = 0;
+  for (const Variable* v : reg.all()) {
+    EXPECT_EQ(reg.find(v->path()), v);
+    EXPECT_EQ(v->data(), &d[index++]);
+  }
+  EXPECT_EQ(reg.all()[5], reg.find(reg.all()[5]->path()));
+  EXPECT_EQ(paths(reg.match("uav1.m1*")), expected);
+  EXPECT_EQ(reg.match("uav1.*").size(), 134u);
+  EXPECT_EQ(reg.match("uav1*").size(), 400u - 133u);  // uav1 and uav10
+  EXPECT_EQ(reg.match("uav?.*").size(), 267u);
+  EXPECT_TRUE(reg.match("uav3.*").empty());
+}
+
 TEST(Registry, KindAndTypeNames) {
   EXPECT_EQ(to_string(VariableKind::kParameter), "parameter");
   EXPECT_EQ(to_string(VariableKind::kInput), "input");

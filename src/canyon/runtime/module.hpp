@@ -215,7 +215,15 @@ class Module {
   const std::vector<std::unique_ptr<OutputBase>>& outputs() const { return outputs_; }
   InputBase* find_input(std::string_view port) const;
   OutputBase* find_output(std::string_view port) const;
-  const std::vector<ParameterSpec>& parameter_specs() const { return parameter_specs_; }
+  /// A declared parameter: its metadata and where the module stores it. The metadata is
+  /// interned for the process (declare_parameter), so the modules of a fleet share one copy.
+  struct DeclaredParameter {
+    const ParameterSpec* spec;
+    ScalarType type;
+    void* data;
+  };
+  /// In declaration order.
+  const std::vector<DeclaredParameter>& parameters() const { return parameters_; }
 
   /// Registers ports, parameters and exposed states under `<name>.`.
   void register_variables(Registry& reg);
@@ -238,7 +246,9 @@ class Module {
     inputs_.push_back(std::move(in));
     return ref;
   }
-  /// A numeric parameter stored in the module (usually a field of its params struct).
+  /// A numeric parameter stored in the module (usually a field of its params struct). The
+  /// spec is interned in a process-wide pool (one copy per distinct declaration, kept until
+  /// exit), so a thousand vehicles declaring the same gains keep one set of strings.
   void declare_parameter(ParameterSpec spec, double* storage);
   void declare_parameter(ParameterSpec spec, int* storage);
   void declare_parameter(ParameterSpec spec, bool* storage);
@@ -259,10 +269,6 @@ class Module {
   }
 
  private:
-  struct ParameterSlot {
-    ScalarType type;
-    void* data;
-  };
   /// Variable::on_written of kReconfigure parameters: forwards to on_parameter_written.
   static void dispatch_parameter_written(const void* module, std::string_view path);
   std::string name_;
@@ -270,8 +276,7 @@ class Module {
   std::string stop_reason_;
   std::vector<std::unique_ptr<InputBase>> inputs_;
   std::vector<std::unique_ptr<OutputBase>> outputs_;
-  std::vector<ParameterSpec> parameter_specs_;
-  std::vector<ParameterSlot> parameter_slots_;
+  std::vector<DeclaredParameter> parameters_;
 };
 
 }  // namespace canyon::runtime

@@ -17,6 +17,7 @@
 #include "canyon/models/earth/geo_position.hpp"
 #include "canyon/models/earth/wgs84.hpp"
 #include "canyon/messages/vehicle_messages.hpp"
+#include "canyon/sim/vehicle_contact_hook.hpp"
 #include "canyon/sim/world_config.hpp"
 
 namespace canyon::sim {
@@ -480,6 +481,8 @@ void Simulation::start_fleet_monitor() {
 void Simulation::initialize() {
   scheduler_->initialize(seed_, workers_);
   start_fleet_monitor();
+  // Vehicles collide with each other: a serial pass after every plant step (docs/models/contact.md).
+  add_vehicle_contact_hook(*scheduler_, vehicles_, resources_);
   // Written with the logs, not while building: a build that fails leaves no files.
   if (write_outputs_) {
     if (const auto* world = resources_.find<models::world::World>("world")) write_footprints(*world);

@@ -24,6 +24,8 @@ class VehicleContactPass {
     cells_.reserve(plants_.size());
   }
 
+  std::size_t vehicles() const { return plants_.size(); }
+
   void on_tick() {
     // Only after a plant step (its rate group ran): the states have moved since the last pass.
     bool stepped = false;
@@ -102,7 +104,9 @@ class VehicleContactPass {
 
 }  // namespace
 
-std::size_t add_vehicle_contact_hook(runtime::Scheduler& scheduler, const VehicleSet& vehicles) {
+std::size_t add_vehicle_contact_hook(runtime::Scheduler& scheduler, const VehicleSet& vehicles,
+                                     runtime::Resources& resources) {
+  if (const auto* added = resources.find<VehicleContactPass>("vehicle_contact")) return added->vehicles();
   std::vector<models::MulticopterPlant*> plants;
   for (const auto& v : vehicles.vehicles) {
     auto* plant = dynamic_cast<models::MulticopterPlant*>(scheduler.find_module(v->name));
@@ -113,6 +117,7 @@ std::size_t add_vehicle_contact_hook(runtime::Scheduler& scheduler, const Vehicl
   if (plants.size() < 2) return 0;
   const std::size_t count = plants.size();
   auto pass = std::make_shared<VehicleContactPass>(std::move(plants));
+  resources.put("vehicle_contact", pass);
   scheduler.add_tick_hook([pass](std::int64_t, double) { pass->on_tick(); });
   return count;
 }

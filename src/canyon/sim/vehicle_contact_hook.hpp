@@ -13,14 +13,17 @@
 ///
 /// Only plants (multicopter_plant) with contact on take part.
 
+#include "canyon/runtime/resources.hpp"
 #include "canyon/runtime/scheduler.hpp"
 #include "canyon/sim/vehicles.hpp"
 
 namespace canyon::sim {
 
 /// Adds the vehicle-vehicle contact pass to `scheduler` (after Scheduler::initialize) for
-/// the vehicles of `vehicles`; does nothing with fewer than two plants with contact.
+/// the vehicles of `vehicles`; does nothing with fewer than two plants with contact. The
+/// pass is kept as resource `vehicle_contact` (a second call finds it and adds nothing).
 /// Returns the number of vehicles taking part.
-std::size_t add_vehicle_contact_hook(runtime::Scheduler& scheduler, const VehicleSet& vehicles);
+std::size_t add_vehicle_contact_hook(runtime::Scheduler& scheduler, const VehicleSet& vehicles,
+                                     runtime::Resources& resources);
 
 }  // namespace canyon::sim

@@ -184,7 +184,16 @@ Instance read_explicit(const std::string& name, const Node& node,
 struct Placement {
   std::vector<Eigen::Vector3d> positions;  ///< CG start positions
   std::vector<int> site_of;                ///< index into sites per vehicle, -1 if none
+  int per_site = 0;                        ///< site placement: pads per site
+  double spacing_m = 0.0;                  ///< site placement: pad spacing
 };
+
+/// Offset of pad `slot` of a site with `per_site` pads `spacing_m` apart: a small square
+/// grid centred on the site (departure and arrival pads are the same).
+Eigen::Vector2d pad_offset(int slot, int per_site, double spacing_m) {
+  const int side = static_cast<int>(std::ceil(std::sqrt(per_site)));
+  return {spacing_m * ((slot % side) - 0.5 * (side - 1)), spacing_m * ((slot / side) - 0.5 * (side - 1))};
+}
 
 Placement place_grid(MapReader& g, int count, double height_m, const PositionDecoder& decode) {
   const auto origin = g.required<std::array<double, 2>>("origin_enu_m");
@@ -267,16 +276,15 @@ Placement place_at_sites(MapReader& s, int count, double height_m, const std::ve
     throw InputError(s.location(), fmt::format("{} vehicles but only {} placement slots ({} sites x {} per site)",
                                                count, slots, chosen.size(), per_site));
   }
-  // Vehicles fill site after site; the ones sharing a site stand on a small square grid
-  // centred on it, `spacing_m` apart.
-  const int side = static_cast<int>(std::ceil(std::sqrt(per_site)));
+  // Vehicles fill site after site; the ones sharing a site stand on its pads, a small
+  // square grid centred on it, `spacing_m` apart.
   Placement p;
+  p.per_site = per_site;
+  p.spacing_m = spacing;
   for (int i = 0; i < count; ++i) {
     const int site = chosen[static_cast<std::size_t>(i / per_site)];
-    const int slot = i % per_site;
     Eigen::Vector3d q = site_position(sites[static_cast<std::size_t>(site)], height_m, decode);
-    q.x() += spacing * ((slot % side) - 0.5 * (side - 1));
-    q.y() += spacing * ((slot / side) - 0.5 * (side - 1));
+    q.head<2>() += pad_offset(i % per_site, per_site, spacing);
     p.positions.push_back(q);
     p.site_of.push_back(site);
   }
@@ -284,11 +292,7 @@ Placement place_at_sites(MapReader& s, int count, double height_m, const std::ve
 }
 
 /// Vehicles per site of a site placement (they fill site after site).
-int slots_per_site(const Placement& p) {
-  int n = 0;
-  while (n < static_cast<int>(p.site_of.size()) && p.site_of[static_cast<std::size_t>(n)] == p.site_of.front()) ++n;
-  return std::max(n, 1);
-}
+int slots_per_site(const Placement& p) { return std::max(p.per_site, 1); }
 
 Placement read_placement(MapReader& f, int count, double height_m, std::uint64_t seed,
                          const std::vector<Site>& sites, const PositionDecoder& decode) {
@@ -350,6 +354,9 @@ void assign_missions(MapReader& f, std::vector<Instance>& fleet, const Placement
   const double speed = od.optional<double>("speed_mps", 8.0, {.min = 0.0, .max = 100.0, .min_exclusive = true});
   const double hold_s = od.optional<double>("hold_s", 3.0, {.min = 0.0});
   RandomEngine rng(stream_seed(seed, "missions"));
+  // Arrivals land on the destination's pads in turn (its departures have left by then:
+  // the fleet's departures from one site are over within per_site x the interval).
+  std::vector<int> arrivals(sites.size(), 0);
   for (std::size_t i = 0; i < fleet.size(); ++i) {
     const int origin = placement.site_of[i];
     std::vector<int> choices;
@@ -359,7 +366,9 @@ void assign_missions(MapReader& f, std::vector<Instance>& fleet, const Placement
     if (choices.empty()) throw InputError(od.location(), "origin_destination: no destination other than the origin site");
     const int d = choices[static_cast<std::size_t>(uniform01(rng) * static_cast<double>(choices.size())) % choices.size()];
     const double cruise = agl[0] + (agl[1] - agl[0]) * uniform01(rng);
-    const Eigen::Vector3d dest = site_position(sites[static_cast<std::size_t>(d)], 0.0, decode);
+    Eigen::Vector3d dest = site_position(sites[static_cast<std::size_t>(d)], 0.0, decode);
+    dest.head<2>() += pad_offset(arrivals[static_cast<std::size_t>(d)]++ % placement.per_site, placement.per_site,
+                                 placement.spacing_m);
     fleet[i].mission = origin_destination_mission(fleet[i].name, placement.positions[i], dest, cruise, speed, hold_s);
   }
   m.finish();

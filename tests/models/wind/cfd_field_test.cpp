@@ -149,7 +149,7 @@ TEST(WindFieldWorldSolids, StepWithTheWorldDoesNotAllocate) {
           "roughness_length_m: 0.3}",
           box_world());
   const auto slot = [&](const char* path) {
-    return static_cast<double*>(rig.reg.find(path)->data);
+    return static_cast<double*>(rig.reg.find(path)->data());
   };
   double* x = slot("wind.truth.position_enu_m.x");
   double* y = slot("wind.truth.position_enu_m.y");

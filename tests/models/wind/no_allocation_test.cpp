@@ -52,7 +52,7 @@ field_file: data/wind/example_field.vtk
   wind.initialize({0.01, 1234, nullptr, {}});
 
   // The unconnected truth input owns its value; write it through the registry's pointers.
-  const auto slot = [&](const char* path) { return static_cast<double*>(reg.find(path)->data); };
+  const auto slot = [&](const char* path) { return static_cast<double*>(reg.find(path)->data()); };
   double* x = slot("wind.truth.position_enu_m.x");
   double* y = slot("wind.truth.position_enu_m.y");
   double* z = slot("wind.truth.position_enu_m.z");

@@ -390,6 +390,7 @@ void FlightControlSystem::update(const msg::VehicleSensors& s, const msg::Autopi
   // hover-thrust estimate (1 when the estimate is not used).
   update_ground_and_mass(s);
   const bool on_ground = mass_.landed;
+  bool idle_on_ground = false;  // landed and not asked to climb: the motors only idle
   const double weight_N =
       p_.mass_kg * p_.gravity_mps2 * (p_.use_hover_thrust_estimate ? hover_.hover_thrust : 1.0);
   const auto thr = static_cast<msg::ThrMode>(modes.thr_mode);
@@ -447,6 +448,7 @@ void FlightControlSystem::update(const msg::VehicleSensors& s, const msg::Autopi
         }
       } else {
         collective = 0.0;  // idle on the ground (clamped to the rotors' minimum below)
+        idle_on_ground = true;
       }
     }
   }
@@ -455,9 +457,20 @@ void FlightControlSystem::update(const msg::VehicleSensors& s, const msg::Autopi
 
   // Moments: angular accelerations times inertia, limited; FRD -> FLU.
   const double lim = p_.max_moment_accel_radps2;
-  const double l = p_.inertia_diag_kgm2.x() * std::clamp(alpha_p, -lim, lim);
-  const double m = p_.inertia_diag_kgm2.y() * std::clamp(alpha_q, -lim, lim);
-  const double nn = p_.inertia_diag_kgm2.z() * std::clamp(alpha_r, -p_.max_yaw_accel_radps2, p_.max_yaw_accel_radps2);
+  double l = p_.inertia_diag_kgm2.x() * std::clamp(alpha_p, -lim, lim);
+  double m = p_.inertia_diag_kgm2.y() * std::clamp(alpha_q, -lim, lim);
+  double nn = p_.inertia_diag_kgm2.z() * std::clamp(alpha_r, -p_.max_yaw_accel_radps2, p_.max_yaw_accel_radps2);
+  if (idle_on_ground) {
+    // Standing on its gear at idle the vehicle cannot tilt or turn: attitude and position
+    // loops would only wind up against the ground (a drifting position estimate asks for
+    // tilt) until the differential idle thrust tips it over. As an autopilot does when
+    // landed, no moments, and the attitude integrators held at zero until lift-off.
+    l = m = nn = 0.0;
+    for (Pid* pid : {&roll_pid_, &pitch_pid_, &yaw_pid_, &roll_rate_pid_, &pitch_rate_pid_, &yaw_rate_pid_,
+                     &fwd_speed_pid_, &lat_speed_pid_}) {
+      pid->reset(0.0);
+    }
+  }
   Wrench4 command;
   command << l, -m, -nn, collective;
   st.moment_cmd_flu_Nm = command.head<3>();

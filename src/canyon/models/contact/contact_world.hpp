@@ -75,8 +75,8 @@ inline constexpr int kMaxBodyContacts = 128;
 /// Upper bound of contacts of one body, from its shapes: every contact point of a shape
 /// (box corners, cylinder rim points, hull points; one for a sphere) touching one surface
 /// at once, plus one edge-edge contact per shape; at most kMaxBodyContacts. A body whose
-/// shapes touch several surfaces at once (a corner) may have more: they are solved, and
-/// what keeps only this many (a plant's persistent contacts) counts the rest as dropped.
+/// shapes touch several surfaces at once (a corner) may have more: they are solved; a
+/// plant keeps only this many for the next step's warm start and contacts().
 int contact_capacity(const CollisionModel& model);
 
 class ContactDetector {

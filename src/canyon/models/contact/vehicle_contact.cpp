@@ -89,7 +89,7 @@ VehicleContactResult resolve_vehicle_contact(VehicleContactBody& a, VehicleConta
   const Mat3 Ia = Ra * a.body.inertia_inv_B * Ra.transpose(), Ib = Rb * b.body.inertia_inv_B * Rb.transpose();
   Vec3 va = a.body.v_W, vb = b.body.v_W, wa = Ra * a.body.w_B, wb = Rb * b.body.w_B;
   std::array<Row, kMaxVehiclePairContacts> rows;
-  auto relative = [&](const Row& row) { return (vb + wb.cross(row.rb)) - (va + wa.cross(row.ra)); };
+  auto relative = [&](const Row& row) -> Vec3 { return (vb + wb.cross(row.rb)) - (va + wa.cross(row.ra)); };
   for (std::size_t i = 0; i < n; ++i) {
     const Contact& c = contacts[i];
     Row& row = rows[i];

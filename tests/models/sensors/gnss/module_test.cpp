@@ -26,7 +26,7 @@ struct Harness {
     params.finish();
     module->register_variables(reg);
   }
-  double* slot(const std::string& path) { return static_cast<double*>(reg.find(path)->data); }
+  double* slot(const std::string& path) { return static_cast<double*>(reg.find(path)->data()); }
   config::Node root;
   config::MapReader params;
   runtime::Resources resources;

@@ -36,8 +36,8 @@ long allocations_over_steps(const std::string& yaml, std::shared_ptr<world::Worl
   runtime::Registry reg;
   module.register_variables(reg);
   module.initialize({dt, 99, &reg, {}});
-  double* x = static_cast<double*>(reg.find("sensor.truth.position_enu_m.x")->data);
-  double* z = static_cast<double*>(reg.find("sensor.truth.position_enu_m.z")->data);
+  double* x = static_cast<double*>(reg.find("sensor.truth.position_enu_m.x")->data());
+  double* z = static_cast<double*>(reg.find("sensor.truth.position_enu_m.z")->data());
   *z = 15.0;
   module.step({0, 0.0, dt});  // the first step may settle lazily-built state
   const long before = canyon::test::heap_calls();
