@@ -205,6 +205,9 @@ void Simulation::build(config::Node root, const fs::path& base_dir, const RunOpt
   auto logs = top.map("logs");
   build_logs(logs);
   top.finish();
+  // The modules are built: their configuration (tens of kB per vehicle of a fleet, every
+  // value with its file and line) is no longer read. `canyon describe` reads the files.
+  root_.set("modules", config::Node::map(SourceLocation{"<built>", 0, 0, "modules"}));
 }
 
 void Simulation::read_scenario_section(config::MapReader& top, const RunOptions& options) {
