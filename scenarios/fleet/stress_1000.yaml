@@ -9,8 +9,10 @@
 #   ./build/bin/canyon plot out/stress_1000          # fleet_tracks.png: all tracks over the city
 #
 # Vehicles leave their crossing one after the other, `departure_interval_s` apart (13 share
-# a crossing, 4 m apart), so they do not climb through each other. bench/fleet_bench.cpp
-# runs this file at other sizes (BM_Fleet_TruthNav).
+# a crossing, 4 m apart), so they do not climb through each other; arrivals land on the
+# destination's pads in turn. Nothing deconflicts them in the air: the summary counts the
+# losses of well clear, NMACs and collisions (measured: 908 of 1,000 missions complete,
+# 4,462 NMACs). bench/fleet_bench.cpp runs this file at other sizes (BM_Fleet_TruthNav).
 include:
   - ../fragments/desktop_sim.yaml
   - ../fragments/s1000_vehicle.yaml
