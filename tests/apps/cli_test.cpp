@@ -131,6 +131,31 @@ TEST_F(Cli, RunDefaultScenarioWritesLogAndSummary) {
   EXPECT_TRUE(listed);
 }
 
+TEST_F(Cli, BadFleetInputExitsTwoNamingFileLineAndKey) {
+  // A template that does not exist, a separation threshold in feet, more vehicles than the
+  // sites' pads: each a clean error with file, line and key, exit 2, and no files written.
+  const struct {
+    const char* yaml;
+    const char* expected;
+  } cases[] = {
+      {"vehicles:\n  uav1: {template: s900}\n", "unknown vehicle template 's900'"},
+      {"separation: {horizontal_nmac_ft: 50}\n", "horizontal_nmac_m"},
+      {"sites: {a: [0, 0]}\nfleets:\n  f: {template: s1000, count: 3, placement: {sites: {per_site: 2}}}\n",
+       "3 vehicles but only 2 placement slots"},
+  };
+  int k = 0;
+  for (const auto& c : cases) {
+    const fs::path scenario = dir_ / ("bad_fleet_" + std::to_string(k++) + ".yaml");
+    std::ofstream(scenario) << "include: [" << (fs::current_path() / "scenarios/default.yaml").string() << "]\n" << c.yaml;
+    const fs::path out = dir_ / "bad_fleet_out";
+    const Result r = canyon("run '" + scenario.string() + "' --out '" + out.string() + "'");
+    EXPECT_EQ(r.exit_code, 2) << c.yaml << r.err;
+    EXPECT_THAT(r.err, HasSubstr(scenario.string() + ":")) << c.yaml;
+    EXPECT_THAT(r.err, HasSubstr(c.expected)) << c.yaml;
+    EXPECT_FALSE(fs::exists(out / "summary.json")) << c.yaml;
+  }
+}
+
 TEST_F(Cli, RunWithUnknownKeyExitsTwoNamingFileLineAndKey) {
   const fs::path scenario = dir_ / "typo.yaml";
   std::ofstream(scenario) << "include: [scenarios/default.yaml]\n"
