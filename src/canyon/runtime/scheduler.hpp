@@ -85,6 +85,9 @@ class Scheduler {
   void step_until(std::int64_t end_tick);
 
   std::int64_t tick() const { return tick_; }
+  /// Whether the last step() ran any module (some group was due): only then can modules
+  /// have raised events or asked to stop.
+  bool last_step_ran_modules() const { return !work_.empty(); }
   double time_s() const { return static_cast<double>(tick_) / static_cast<double>(base_rate_hz_); }
   std::int64_t base_rate_hz() const { return base_rate_hz_; }
   std::int64_t ticks_for(double seconds) const;

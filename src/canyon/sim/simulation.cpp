@@ -543,7 +543,9 @@ void Simulation::step() {
   scheduler_->step();
   const double t = scheduler_->time_s();
   for (auto& logger : loggers_) logger->after_tick(tick, t);
-  collect_events();
+  // Events come from modules' steps (and from tick hooks into modules, collected with the
+  // next step that runs any): a fleet has thousands of modules, so not on idle ticks.
+  if (scheduler_->last_step_ran_modules()) collect_events();
   if (realtime_) {
     const auto target = wall_start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                           std::chrono::duration<double>(t / realtime_factor_));
