@@ -543,9 +543,12 @@ void Simulation::step() {
   scheduler_->step();
   const double t = scheduler_->time_s();
   for (auto& logger : loggers_) logger->after_tick(tick, t);
-  // Events come from modules' steps (and from tick hooks into modules, collected with the
-  // next step that runs any): a fleet has thousands of modules, so not on idle ticks.
-  if (scheduler_->last_step_ran_modules()) collect_events();
+  // Events come from modules' steps and from the tick hooks that follow them (the
+  // vehicle-contact pass runs at the start of the tick after a plant step): a fleet has
+  // thousands of modules, so not on the idle ticks in between.
+  const bool ran = scheduler_->last_step_ran_modules();
+  if (ran || previous_tick_ran_modules_) collect_events();
+  previous_tick_ran_modules_ = ran;
   if (realtime_) {
     const auto target = wall_start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                           std::chrono::duration<double>(t / realtime_factor_));

@@ -133,6 +133,7 @@ class Simulation {
   double realtime_factor_ = 1.0;
   bool write_outputs_ = true;
   bool initialized_ = false;
+  bool previous_tick_ran_modules_ = true;  ///< events of the hooks after a step (see step())
   std::filesystem::path out_dir_;
   runtime::Resources resources_;  ///< before the scheduler: modules may keep pointers into it
   VehicleSet vehicles_;           ///< before the scheduler: modules keep their VehicleContext
