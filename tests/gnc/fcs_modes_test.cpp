@@ -9,23 +9,12 @@
 #include "canyon/gnc/fcs/flight_control.hpp"
 #include "canyon/runtime/module_factory.hpp"
 #include "canyon/sim/simulation.hpp"
+#include "../support/yaml_text.hpp"
 
 namespace canyon {
 namespace {
 
-/// `text` with every line indented by `spaces` more (panel params spliced into a template).
-std::string indent(const std::string& text, int spaces) {
-  std::string out, pad(static_cast<std::size_t>(spaces), ' ');
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const std::size_t end = text.find('\n', start);
-    const std::string line = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
-    out += (line.empty() ? "" : pad) + line + "\n";
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return out;
-}
+using test::indent;
 
 std::string panel_scenario(const std::string& panel_params, double duration_s = 12.0) {
   return R"(

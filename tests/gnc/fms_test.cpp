@@ -7,23 +7,12 @@
 
 #include "canyon/runtime/module_factory.hpp"
 #include "canyon/sim/simulation.hpp"
+#include "../support/yaml_text.hpp"
 
 namespace canyon {
 namespace {
 
-/// `text` with every line indented by `spaces` more (states spliced into a template).
-std::string indent(const std::string& text, int spaces) {
-  std::string out, pad(static_cast<std::size_t>(spaces), ' ');
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const std::size_t end = text.find('\n', start);
-    const std::string line = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
-    out += (line.empty() ? "" : pad) + line + "\n";
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return out;
-}
+using test::indent;
 
 // A minimal S1000 scenario with an inline mission; `states` is spliced in. The truth
 // facade's ground altitude (20 m: the origin's) sets the sensed AGL.

@@ -637,7 +637,7 @@ void Simulation::write_summary(RunStatus status, const std::string& diagnostic) 
     m->report_metrics(figures);
     for (const auto& [key, value] : figures) metrics[m->name() + "." + key] = value;
   }
-  write_vehicle_summaries(j);
+  write_vehicle_summaries(j, missions);
   auto& events = j["events"];
   events = nlohmann::ordered_json::array();
   for (const auto& e : events_) events.push_back({{"time_s", e.time_s}, {"event", e.text}});
@@ -671,7 +671,7 @@ Simulation::MissionSummary Simulation::mission_summary() const {
   return out;
 }
 
-void Simulation::write_vehicle_summaries(nlohmann::ordered_json& j) const {
+void Simulation::write_vehicle_summaries(nlohmann::ordered_json& j, const MissionSummary& missions) const {
   if (vehicles_.vehicles.empty()) return;
   // Per vehicle: its template, fleet, mission outcome and module metrics (without the
   // vehicle prefix); then the fleet's aggregates.
@@ -710,7 +710,7 @@ void Simulation::write_vehicle_summaries(nlohmann::ordered_json& j) const {
     if (fleet_->separation() != nullptr) j["separation"] = fleet_->separation_summary();
   }
   j["vehicles"] = std::move(per_vehicle);
-  j["fleet"] = fleet.to_json(vehicles_.vehicles.size(), mission_summary());
+  j["fleet"] = fleet.to_json(vehicles_.vehicles.size(), missions);
 }
 
 }  // namespace canyon::sim

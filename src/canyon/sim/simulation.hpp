@@ -120,7 +120,7 @@ class Simulation {
   void collect_events();
   void write_footprints(const models::world::World& world) const;
   void write_summary(RunStatus status, const std::string& diagnostic) const;
-  void write_vehicle_summaries(nlohmann::ordered_json& j) const;
+  void write_vehicle_summaries(nlohmann::ordered_json& j, const MissionSummary& missions) const;
   void start_fleet_monitor();
 
   config::Node root_ = config::Node::null({});

@@ -195,6 +195,15 @@ Eigen::Vector2d pad_offset(int slot, int per_site, double spacing_m) {
   return {spacing_m * ((slot % side) - 0.5 * (side - 1)), spacing_m * ((slot / side) - 0.5 * (side - 1))};
 }
 
+/// The CG position `height_m` above the ground at (x, y): the decoder finds the ground.
+Eigen::Vector3d ground_point(double x, double y, double height_m, const SourceLocation& where,
+                             const PositionDecoder& decode) {
+  Node xy = Node::sequence(where);
+  xy.append(Node::scalar(fmt::format("{:.17g}", x), false, where));
+  xy.append(Node::scalar(fmt::format("{:.17g}", y), false, where));
+  return decode(xy, height_m);
+}
+
 Placement place_grid(MapReader& g, int count, double height_m, const PositionDecoder& decode) {
   const auto origin = g.required<std::array<double, 2>>("origin_enu_m");
   const double spacing = g.required<double>("spacing_m", {.min = 0.0, .min_exclusive = true});
@@ -203,10 +212,7 @@ Placement place_grid(MapReader& g, int count, double height_m, const PositionDec
   for (int i = 0; i < count; ++i) {
     const double x = origin[0] + spacing * (i % columns);
     const double y = origin[1] + spacing * (i / columns);
-    Node xy = Node::sequence(g.location());
-    xy.append(Node::scalar(fmt::format("{:.17g}", x), false, g.location()));
-    xy.append(Node::scalar(fmt::format("{:.17g}", y), false, g.location()));
-    p.positions.push_back(decode(xy, height_m));
+    p.positions.push_back(ground_point(x, y, height_m, g.location(), decode));
     p.site_of.push_back(-1);
   }
   return p;
@@ -232,10 +238,7 @@ Placement place_random(MapReader& a, int count, double height_m, std::uint64_t s
         }
       }
       if (!clear) continue;
-      Node xy = Node::sequence(a.location());
-      xy.append(Node::scalar(fmt::format("{:.17g}", x), false, a.location()));
-      xy.append(Node::scalar(fmt::format("{:.17g}", y), false, a.location()));
-      p.positions.push_back(decode(xy, height_m));
+      p.positions.push_back(ground_point(x, y, height_m, a.location(), decode));
       p.site_of.push_back(-1);
       placed = true;
     }

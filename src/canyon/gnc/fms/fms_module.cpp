@@ -70,44 +70,36 @@ FmsModule::FmsModule(runtime::ModuleSpec& spec)
   departure_time_s_ = params.optional<double>("departure_time_s", spec.vehicle != nullptr ? spec.vehicle->departure_time_s : 0.0,
                                               {.min = 0.0});
   if (params.has("mission_file")) {
-    const config::Node& file_node = params.node("mission_file");
-    const auto file = spec.resolve(config::decode<std::string>(file_node), file_node.location());
-    config::LoadOptions opts;
-    opts.search_paths = spec.search_paths;
-    config::Node doc = config::load_file(file, opts);
-    MapReader top(doc);
-    top.allow("schema");
-    MapReader mission = top.map("mission");
-    load(mission, file.string());
-    top.finish();
+    load_mission_file(params.node("mission_file"), spec);
   } else if (params.has("mission")) {
     MapReader mission = params.map("mission");
     load(mission, "");
   } else if (spec.vehicle != nullptr && spec.vehicle->mission != nullptr) {
     // The vehicle entry's mission (docs/scenarios.md, "Vehicles and fleets"): a file name
     // or an inline / generated mission map.
-    load_vehicle_mission(*spec.vehicle->mission, spec);
+    const config::Node& mission = *spec.vehicle->mission;
+    if (mission.is_scalar()) {
+      load_mission_file(mission, spec);
+    } else {
+      MapReader m(mission);
+      load(m, "");
+      m.finish();
+    }
   } else {
     throw InputError(params.location(), "no mission: give params.mission_file or params.mission, or `mission:` in the vehicle entry");
   }
 }
 
-void FmsModule::load_vehicle_mission(const config::Node& mission, const runtime::ModuleSpec& spec) {
-  if (mission.is_scalar()) {
-    const auto file = spec.resolve(config::decode<std::string>(mission), mission.location());
-    config::LoadOptions opts;
-    opts.search_paths = spec.search_paths;
-    config::Node doc = config::load_file(file, opts);
-    MapReader top(doc);
-    top.allow("schema");
-    MapReader m = top.map("mission");
-    load(m, file.string());
-    top.finish();
-    return;
-  }
-  MapReader m(mission);
-  load(m, "");
-  m.finish();
+void FmsModule::load_mission_file(const config::Node& file_node, const runtime::ModuleSpec& spec) {
+  const auto file = spec.resolve(config::decode<std::string>(file_node), file_node.location());
+  config::LoadOptions opts;
+  opts.search_paths = spec.search_paths;
+  config::Node doc = config::load_file(file, opts);
+  MapReader top(doc);
+  top.allow("schema");
+  MapReader mission = top.map("mission");
+  load(mission, file.string());
+  top.finish();
 }
 
 std::optional<runtime::Module::MissionOutcome> FmsModule::mission_outcome() const {

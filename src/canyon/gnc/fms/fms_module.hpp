@@ -89,7 +89,8 @@ class FmsModule final : public runtime::Module {
 
  private:
   void load(config::MapReader& mission, const std::string& file);
-  void load_vehicle_mission(const config::Node& mission, const runtime::ModuleSpec& spec);
+  /// Loads a mission file named by `file_node` (`mission_file:` or a vehicle's `mission:`).
+  void load_mission_file(const config::Node& file_node, const runtime::ModuleSpec& spec);
   /// `waypoint: {latitude_deg, longitude_deg, altitude_agl_m | altitude_msl_m}` as
   /// [east, north, AGL] in the scenario origin's ENU frame (models/earth/geo_position.hpp).
   Eigen::Vector3d geodetic_waypoint(const config::Node& node) const;

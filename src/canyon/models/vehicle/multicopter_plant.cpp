@@ -410,13 +410,7 @@ void MulticopterPlant::resolve_contacts(double time_s, double h) {
   const double kinetic_energy_J = kinetic_energy(mp, rb);
   const std::span<contact::ContactImpulse> impulses(scratch.impulses.data(), n);
   last_solve_ = solver_->solve(body, std::span<const contact::SolverContact>(scratch.solver.data(), n), h, impulses);
-  x_.segment<3>(0) = body.p_W;
-  x_.segment<3>(3) = body.v_W;
-  x_[6] = body.q_WB.w();
-  x_[7] = body.q_WB.x();
-  x_[8] = body.q_WB.y();
-  x_[9] = body.q_WB.z();
-  x_.segment<3>(10) = body.w_B;
+  VehicleModel::set_rigid_body(x_, body.p_W, body.v_W, body.q_WB, body.w_B);
   // Keep what fits of this step's contacts for the next warm start and for contacts().
   const std::size_t kept = std::min(n, contacts_.capacity());
   contacts_.assign(scratch.detected.begin(), scratch.detected.begin() + static_cast<std::ptrdiff_t>(kept));
@@ -479,13 +473,7 @@ Vec3 MulticopterPlant::collision_origin_W() const {
 }
 
 void MulticopterPlant::apply_contact_response(const contact::ContactBody& body) {
-  x_.segment<3>(0) = body.p_W;
-  x_.segment<3>(3) = body.v_W;
-  x_[6] = body.q_WB.w();
-  x_[7] = body.q_WB.x();
-  x_[8] = body.q_WB.y();
-  x_[9] = body.q_WB.z();
-  x_.segment<3>(10) = body.w_B;
+  VehicleModel::set_rigid_body(x_, body.p_W, body.v_W, body.q_WB, body.w_B);
   publish_truth();
 }
 

@@ -71,6 +71,16 @@ RigidBodyState VehicleModel::rigid_body(const StateVector& x) const {
   return s;
 }
 
+void VehicleModel::set_rigid_body(StateVector& x, const Vec3& p_W, const Vec3& v_W, const Quat& q_WB, const Vec3& w_B) {
+  x.segment<3>(kPos) = p_W;
+  x.segment<3>(kVel) = v_W;
+  x[kQuat] = q_WB.w();
+  x[kQuat + 1] = q_WB.x();
+  x[kQuat + 2] = q_WB.y();
+  x[kQuat + 3] = q_WB.z();
+  x.segment<3>(kRate) = w_B;
+}
+
 void VehicleModel::normalize(StateVector& x) {
   x.segment<4>(kQuat).normalize();
 }

@@ -99,6 +99,9 @@ class VehicleModel {
                          double rotor_speed_radps, double battery_soc = 1.0) const;
 
   RigidBodyState rigid_body(const StateVector& x) const;
+  /// Writes a rigid-body state into its slots of `x` (the inverse of rigid_body()): the
+  /// contact solvers hand back the body they changed.
+  static void set_rigid_body(StateVector& x, const Vec3& p_W, const Vec3& v_W, const Quat& q_WB, const Vec3& w_B);
   /// Renormalizes the quaternion (after each integration step).
   static void normalize(StateVector& x);
 
